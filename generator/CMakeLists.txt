@@ -1,0 +1,31 @@
+# Embed the .scad template and library in the binary, so popup90 is self-contained.
+set(RES_IN ${CMAKE_SOURCE_DIR}/templates/popup.scad.mustache ${CMAKE_SOURCE_DIR}/scad_lib/popup90.scad)
+set(RES_OUT ${CMAKE_CURRENT_BINARY_DIR}/resources/resources.hpp)
+add_custom_command(
+  OUTPUT ${RES_OUT}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${RES_OUT} -DTEMPLATE=${CMAKE_SOURCE_DIR}/templates/popup.scad.mustache
+          -DLIBRARY=${CMAKE_SOURCE_DIR}/scad_lib/popup90.scad -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_resources.cmake
+  DEPENDS ${RES_IN} ${CMAKE_CURRENT_SOURCE_DIR}/embed_resources.cmake
+  COMMENT "Embedding templates/ and scad_lib/")
+
+add_library(popup90_core STATIC
+  src/builder.cpp
+  src/constraints.cpp
+  src/csg.cpp
+  src/design_json.cpp
+  src/error.cpp
+  src/files.cpp
+  src/kinematics.cpp
+  src/mesh.cpp
+  src/openscad_runner.cpp
+  src/pipeline.cpp
+  src/prototype_layout.cpp
+  src/scad_emitter.cpp
+  ${RES_OUT})
+target_include_directories(popup90_core PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/resources)
+target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
+target_compile_definitions(popup90_core PUBLIC POPUP90_VERSION="${PROJECT_VERSION}")
+target_compile_options(popup90_core PRIVATE -Wall -Wextra)
+
+add_executable(popup90 app/main.cpp)
+target_link_libraries(popup90 PRIVATE popup90_core CLI11::CLI11)

@@ -1,0 +1,150 @@
+// popup90 command line: argument parsing and calls into the library, nothing else.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include "popup90/constraints.hpp"
+#include "popup90/error.hpp"
+#include "popup90/files.hpp"
+#include "popup90/pipeline.hpp"
+#include "popup90/prototype_layout.hpp"
+
+namespace fs = std::filesystem;
+using namespace popup90;
+
+namespace {
+
+// Exit codes: 0 ok, 1 the design violates constraints or the output failed validation,
+// 2 bad input or a failing tool.
+constexpr int kViolations = 1, kBadInput = 2;
+
+int report_violations(const Prepared& p, bool allow_invalid) {
+  for (const auto& v : p.violations) std::fprintf(stderr, "%s: %s\n", p.design.source_path.c_str(), v.str().c_str());
+  if (p.violations.empty() || allow_invalid) return 0;
+  std::fprintf(stderr, "popup90: %zu constraint violation%s; fix the design (or pass --allow-invalid)\n",
+               p.violations.size(), p.violations.size() == 1 ? "" : "s");
+  return kViolations;
+}
+
+std::map<std::string, double> overrides_of(const std::vector<std::string>& defines) {
+  std::map<std::string, double> o;
+  for (const auto& d : defines) parse_define(d, o);
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"popup90: turns a pop-up design into a fabricatable 90-degree pop-up (parametric OpenSCAD + STL)"};
+  app.set_version_flag("--version", std::string("popup90 ") + POPUP90_VERSION);
+  app.require_subcommand(1);
+
+  std::string design, out, layout, base, name, openscad, part = "print";
+  double scale = 1, theta = 90;
+  bool force = false, standalone = false, quiet = false, allow_invalid = false;
+  std::vector<std::string> defines;
+
+  auto* check = app.add_subcommand("check", "check the constraints of a design (exit 1 on any violation)");
+  check->add_option("design", design, "the *.popup.json design")->required();
+  check->add_option("-D", defines, "override a print parameter, e.g. -D T=3");
+
+  auto* gen = app.add_subcommand("generate", "write the parametric OpenSCAD file (and its library)");
+  gen->add_option("design", design, "the *.popup.json design")->required();
+  gen->add_option("-o,--output", out, "output folder")->required();
+  gen->add_flag("--standalone", standalone, "inline the library into the .scad");
+  gen->add_flag("--force", force, "overwrite a .scad you edited");
+  gen->add_flag("--allow-invalid", allow_invalid, "generate even when constraints are violated");
+  gen->add_option("-D", defines, "override a print parameter for this file's defaults, e.g. -D T=3");
+
+  auto* ren = app.add_subcommand("render", "generate and render the STL with the openscad CLI");
+  ren->add_option("design", design, "the *.popup.json design")->required();
+  ren->add_option("-o,--output", out, "output STL (the .scad is written beside it)")->required();
+  ren->add_option("--part", part, "print (flat, bed at z = 0) or folded (at --theta)")->check(CLI::IsMember({"print", "folded"}));
+  ren->add_option("--theta", theta, "opening angle for --part folded (90..180)")->check(CLI::Range(90.0, 180.0));
+  ren->add_option("-D", defines, "define a .scad variable for this render, e.g. -D T=3 (passed to openscad)");
+  ren->add_option("--openscad", openscad, "openscad executable (default: from PATH)");
+  ren->add_flag("--standalone", standalone, "inline the library into the .scad");
+  ren->add_flag("--force", force, "overwrite a .scad you edited");
+  ren->add_flag("-q,--quiet", quiet, "no progress output");
+  ren->add_flag("--allow-invalid", allow_invalid, "render even when constraints are violated");
+
+  auto* imp = app.add_subcommand("import-layout", "convert the prototype's layout file into a design");
+  imp->add_option("layout", layout, "the prototype's LAYOUT.txt")->required();
+  imp->add_option("--base", base, "base size U,H,D in mm (not stored in the layout file)")->required();
+  imp->add_option("--scale", scale, "length factor from the layout's unit to mm (the prototype uses cm: 10)")->required();
+  imp->add_option("--name", name, "design name (default: from the output file)");
+  imp->add_option("-o,--output", out, "output *.popup.json")->required();
+  imp->add_flag("--force", force, "overwrite an existing design file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kBadInput;
+  }
+
+  try {
+    if (*check) {
+      const Prepared p = prepare(design, overrides_of(defines));
+      if (int rc = report_violations(p, false)) return rc;
+      std::printf("%s: %zu components, all constraints hold (T %s, g %s, nozzle %s)\n", design.c_str(),
+                  p.design.components.size(), fmt_len(p.design.print.T).c_str(), fmt_len(p.design.print.g).c_str(),
+                  fmt_len(p.design.print.nozzle).c_str());
+      return 0;
+    }
+    if (*gen) {
+      Prepared p = prepare(design, overrides_of(defines));
+      if (int rc = report_violations(p, allow_invalid)) return rc;
+      const std::string scad = generate(p, {out, standalone, force});
+      std::printf("wrote %s\n", scad.c_str());
+      return 0;
+    }
+    if (*ren) {
+      const Prepared p = prepare(design, overrides_of(defines));
+      if (int rc = report_violations(p, allow_invalid)) return rc;
+      RenderOptions o;
+      o.stl_path = out;
+      o.openscad = openscad;
+      o.part = part;
+      o.theta = theta;
+      o.defines = defines;
+      o.standalone = standalone;
+      o.force = force;
+      o.progress = !quiet;
+      const RenderResult r = render(p, o);
+      std::printf("wrote %s: %s (openscad %s: %.1f s)\n", out.c_str(), r.report.summary().c_str(),
+                  r.openscad_version.c_str(), r.openscad_seconds);
+      return 0;
+    }
+    if (*imp) {
+      Base b;
+      if (std::sscanf(base.c_str(), "%lf,%lf,%lf", &b.width, &b.height, &b.depth) != 3 || !(b.width > 0) ||
+          !(b.height > 0) || !(b.depth > 0))
+        throw Error("--base " + base + ": expected three lengths > 0, U,H,D in mm");
+      std::vector<std::string> warnings;
+      Design d = import_prototype_layout(layout, b, scale, &warnings);
+      for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+      if (!name.empty()) d.name = name;
+      else {
+        std::string stem = fs::path(out).filename().string();
+        d.name = stem.substr(0, stem.find('.'));
+      }
+      const std::string text = design_to_json(d);
+      parse_design(text, out);  // the result must read back as a valid design
+      if (file_exists(out) && !force) throw Error(out + ": exists; not overwriting it (use --force)");
+      write_file_atomic(out, text);
+      std::printf("wrote %s: %zu components\n", out.c_str(), d.components.size());
+      return 0;
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "popup90: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "popup90: internal error: %s\n", e.what());
+    return kBadInput;
+  }
+  return 0;
+}

@@ -1,0 +1,81 @@
+// The CSG description of a pop-up: one tree per patch, in the flat frame (slabs in z ∈ [−T, 0]),
+// whose lengths are affine expressions of the print parameters. The OpenSCAD emitter prints it;
+// evaluators (the analytic volume, later a native engine) read the same tree.
+#pragma once
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "popup90/design.hpp"
+#include "popup90/kinematics.hpp"
+
+namespace popup90::csg {
+
+enum Param { T, T_f, g, g_f };
+constexpr int kParams = 4;
+const char* scad_name(Param p);  // "$T", "$T_f", "$g", "$g_f"
+
+// c + Σ k_i · param_i
+struct Expr {
+  double c = 0;
+  std::array<double, kParams> k{};
+
+  Expr() = default;
+  Expr(double v) : c(v) {}  // NOLINT: numbers are expressions
+  static Expr of(Param p, double coef = 1.0) {
+    Expr e;
+    e.k[p] = coef;
+    return e;
+  }
+  Expr operator+(const Expr& o) const;
+  Expr operator-(const Expr& o) const;
+  Expr operator*(double s) const;
+  double eval(const PrintParams& p) const;
+  std::string scad() const;  // "10.5 - $g", "$g_f / 2"
+};
+
+// Axis-aligned rectangle in the flat frame (x, y'); cuts go through the whole slab thickness.
+struct Cut {
+  Expr x0, x1, y0, y1;
+  std::string why;  // comment in the generated file
+};
+
+// A patch slab: thickness T below z = 0 over x ∈ [x0, x1], from its concave end y_concave to its
+// far end y_far. The top T_f layer (the hinge web) spans the whole length, extended by `lip`
+// beyond each end so hinge unions overlap; the full-thickness body stops hinge_concave short of
+// the concave end and hinge_far short of the far end, and has a 45° bevel at the far end when
+// `bevel` (convex folds).
+struct Slab {
+  double x0 = 0, x1 = 0, y_concave = 0, y_far = 0;
+  Expr hinge_concave, hinge_far;
+  bool bevel = false;
+  std::array<double, 2> lip{0, 0};
+};
+
+// One patch: slab minus cuts, placed at θ by the rigid pose of its PatchRef.
+struct PatchSolid {
+  PatchRef ref;
+  std::string module;  // "patch_3_vertical", "base_wall"
+  std::string doc;     // what it is, for the generated comment
+  Vec3 pivot;          // concave fold origin at 90° (pose centre)
+  Slab slab;
+  std::vector<Cut> cuts;
+};
+
+struct Program {
+  std::string name;
+  PrintParams defaults;
+  Rect card;
+  std::vector<PatchSolid> patches;
+};
+
+constexpr double kLip = 0.01;  // overlap of hinge webs into their neighbours (mm)
+
+// Volume of the flat solid, integrated exactly from the tree (slab profiles over the patch
+// rectangles minus the union of cuts); independent of any mesh boolean.
+double analytic_volume(const Program& prog, const PrintParams& p);
+// Thickness of the slab material of a patch at flat position (x, y), 0 outside or in a cut.
+double analytic_thickness(const PatchSolid& s, const PrintParams& p, double x, double y);
+
+}  // namespace popup90::csg

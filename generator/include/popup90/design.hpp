@@ -1,0 +1,67 @@
+// The design: a tree of pop-up components over a base (SPEC §2).
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace popup90 {
+
+// Which concave fold of its parent a component straddles.
+// base: the base fold (parent 0 only); vertical: the fold at the foot of the parent's
+// vertical patch; horizontal: the fold at the back of the parent's horizontal patch.
+enum class FoldKind { base, vertical, horizontal };
+
+const char* to_string(FoldKind k);
+
+struct Base {
+  double width = 0;   // U, along X
+  double height = 0;  // H, wall height
+  double depth = 0;   // D, floor depth
+};
+
+struct Target {
+  std::string file;  // as written in the design (relative to the design file)
+  double scale = 1.0;
+  char up = 'z';  // 'z' or 'y'
+  std::array<double, 3> translate{0, 0, 0};
+};
+
+// Print parameters (paper §3.2), millimetres.
+struct PrintParams {
+  double T = 2.0;      // patch thickness
+  double T_f = 0.2;    // hinge web thickness
+  double g = 0.5;      // gap between disconnected patches
+  double g_f = 0.5;    // hinge gap
+  double nozzle = 0.4; // nozzle diameter: minimum width and fold length
+  std::array<double, 3> bed{220, 220, 250};
+};
+
+struct Component {
+  int id = 0;
+  int parent = 0;
+  FoldKind fold = FoldKind::base;
+  double x = 0;       // offset along the parent fold from the parent's left end
+  double width = 0;   // u
+  double height = 0;  // a, height of the vertical patch
+  double depth = 0;   // b, depth of the horizontal patch
+};
+
+struct Design {
+  std::string name;
+  Base base;
+  std::optional<Target> target;
+  PrintParams print;
+  std::vector<Component> components;  // parents before children (sorted on load)
+  std::string source_path;            // file it was read from, for messages
+
+  const Component* find(int id) const;
+};
+
+// Reads and validates a *.popup.json file; throws popup90::Error naming the file and JSON path.
+Design load_design(const std::string& path);
+Design parse_design(const std::string& json_text, const std::string& source_name);
+// Canonical JSON text of a design (stable key order and number formatting).
+std::string design_to_json(const Design& d);
+
+}  // namespace popup90

@@ -1,0 +1,15 @@
+// One error type for bad input: the message already names the file / JSON path / component.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace popup90 {
+
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Formats a length for messages: at most 3 decimals, always at least one ("2.0", "1.455").
+std::string fmt_len(double v);
+
+}  // namespace popup90

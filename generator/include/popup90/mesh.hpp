@@ -1,0 +1,49 @@
+// A plain triangle mesh at the boundaries (STL in and out) and the checks every output passes:
+// closed, 2-manifold, consistently oriented, one connected component.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "popup90/kinematics.hpp"
+
+namespace popup90 {
+
+struct Mesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<uint32_t, 3>> triangles;
+};
+
+struct Box3 {
+  Vec3 min{0, 0, 0}, max{0, 0, 0};
+};
+
+// Reads ASCII or binary STL; vertices with identical coordinates are merged.
+Mesh read_stl(const std::string& path);
+// Writes binary STL through a temporary file and a rename.
+void write_stl_binary(const std::string& path, const Mesh& m);
+
+struct MeshReport {
+  size_t vertices = 0, triangles = 0;
+  size_t boundary_edges = 0;      // used by one triangle
+  size_t nonmanifold_edges = 0;   // used by more than two
+  size_t misoriented_edges = 0;   // two uses in the same direction
+  size_t nonmanifold_vertices = 0;// more than one fan of triangles around the vertex
+  size_t degenerate_triangles = 0;
+  size_t components = 0;          // connected through shared vertices
+  double volume = 0;              // signed; > 0 for outward orientation
+  Box3 bbox;
+  bool closed_manifold() const {
+    return boundary_edges == 0 && nonmanifold_edges == 0 && misoriented_edges == 0 && nonmanifold_vertices == 0;
+  }
+  std::string summary() const;
+};
+
+MeshReport analyze(const Mesh& m);
+
+// Material intervals [z0, z1] along the vertical line through (x, y), by ray parity.
+std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y);
+
+}  // namespace popup90

@@ -1,0 +1,58 @@
+// The one pipeline: design file -> checked design -> CSG program -> .scad -> openscad -> STL.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "popup90/constraints.hpp"
+#include "popup90/csg.hpp"
+#include "popup90/design.hpp"
+#include "popup90/kinematics.hpp"
+#include "popup90/mesh.hpp"
+
+namespace popup90 {
+
+// A design with its derived geometry. `overrides` ("T" -> 3.0, ...) replace print parameters,
+// as openscad's -D would.
+struct Prepared {
+  Design design;
+  Kinematics kin;
+  std::vector<Violation> violations;
+  csg::Program program;
+  double min_length = 0;  // shortest patch / free length (T must not exceed it)
+};
+Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {});
+
+struct GenerateOptions {
+  std::string out_dir;
+  bool standalone = false;
+  bool force = false;  // overwrite a .scad the user edited
+};
+// Writes OUT/NAME.scad (and OUT/popup90.scad unless standalone); returns the .scad path.
+std::string generate(const Prepared& p, const GenerateOptions& o);
+
+struct RenderOptions {
+  std::string stl_path;
+  std::string openscad;  // explicit binary, or "" for PATH
+  std::string part = "print";
+  double theta = 90;
+  std::vector<std::string> defines;  // passed to openscad as -D
+  bool standalone = false;
+  bool force = false;
+  bool progress = true;
+};
+struct RenderResult {
+  std::string scad_path;
+  std::string openscad_version;
+  double openscad_seconds = 0;
+  MeshReport report;
+};
+// Generates the .scad beside the STL, runs openscad, validates the mesh (print part: closed,
+// manifold, one component, bed at z = 0) and writes it as binary STL. Throws Error on failure,
+// leaving no STL behind.
+RenderResult render(const Prepared& p, const RenderOptions& o);
+
+// Parses "NAME=VALUE" -D definitions: print parameters go to `overrides`, all are passed on.
+void parse_define(const std::string& def, std::map<std::string, double>& overrides);
+
+}  // namespace popup90

@@ -1,0 +1,116 @@
+#include "popup90/csg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace popup90::csg {
+
+const char* scad_name(Param p) {
+  static const char* names[kParams] = {"$T", "$T_f", "$g", "$g_f"};
+  return names[p];
+}
+
+Expr Expr::operator+(const Expr& o) const {
+  Expr r = *this;
+  r.c += o.c;
+  for (int i = 0; i < kParams; ++i) r.k[i] += o.k[i];
+  return r;
+}
+Expr Expr::operator-(const Expr& o) const { return *this + o * -1.0; }
+Expr Expr::operator*(double s) const {
+  Expr r = *this;
+  r.c *= s;
+  for (auto& v : r.k) v *= s;
+  return r;
+}
+
+double Expr::eval(const PrintParams& p) const {
+  const double vals[kParams] = {p.T, p.T_f, p.g, p.g_f};
+  double r = c;
+  for (int i = 0; i < kParams; ++i) r += k[i] * vals[i];
+  return r;
+}
+
+namespace {
+// Canonical number text: at most 6 decimals, no trailing zeros, no "-0".
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  std::string s = buf;
+  while (s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  if (s == "-0") s = "0";
+  return s;
+}
+}  // namespace
+
+std::string Expr::scad() const {
+  std::string out;
+  bool first = true;
+  if (c != 0 || std::all_of(k.begin(), k.end(), [](double v) { return v == 0; })) {
+    out = num(c);
+    first = false;
+  }
+  for (int i = 0; i < kParams; ++i) {
+    double v = k[i];
+    if (v == 0) continue;
+    const bool neg = v < 0;
+    v = std::fabs(v);
+    std::string term = scad_name(static_cast<Param>(i));
+    if (v == 0.5) term += " / 2";
+    else if (v != 1) term = num(v) + " * " + term;
+    if (first) out = (neg ? "-" : "") + term;
+    else out += (neg ? " - " : " + ") + term;
+    first = false;
+  }
+  return out;
+}
+
+double analytic_thickness(const PatchSolid& s, const PrintParams& p, double x, double y) {
+  const Slab& b = s.slab;
+  if (x < b.x0 || x > b.x1) return 0;
+  const double dir = b.y_far >= b.y_concave ? 1.0 : -1.0;
+  const double L = std::fabs(b.y_far - b.y_concave), t = (y - b.y_concave) * dir;
+  if (t < 0 || t > L) return 0;
+  for (const Cut& c : s.cuts)
+    if (x > c.x0.eval(p) && x < c.x1.eval(p) && y > c.y0.eval(p) && y < c.y1.eval(p)) return 0;
+  double th = p.T_f;
+  if (t >= b.hinge_concave.eval(p) && t <= L - b.hinge_far.eval(p)) {
+    double body = p.T;
+    if (b.bevel) body = std::min(body, L - t);
+    th = std::max(th, body);
+  }
+  return th;
+}
+
+double analytic_volume(const Program& prog, const PrintParams& p) {
+  double vol = 0;
+  for (const PatchSolid& s : prog.patches) {
+    const Slab& b = s.slab;
+    const double ylo = std::min(b.y_concave, b.y_far), yhi = std::max(b.y_concave, b.y_far);
+    const double dir = b.y_far >= b.y_concave ? 1.0 : -1.0, L = yhi - ylo;
+    std::vector<double> xs{b.x0, b.x1}, ys{ylo, yhi};
+    for (double t : {b.hinge_concave.eval(p), L - b.hinge_far.eval(p), L - p.T, L - p.T_f})
+      ys.push_back(b.y_concave + dir * t);
+    for (const Cut& c : s.cuts) {
+      xs.push_back(c.x0.eval(p)), xs.push_back(c.x1.eval(p));
+      ys.push_back(c.y0.eval(p)), ys.push_back(c.y1.eval(p));
+    }
+    auto prep = [](std::vector<double>& v, double lo, double hi) {
+      for (auto& e : v) e = std::clamp(e, lo, hi);
+      std::sort(v.begin(), v.end());
+      v.erase(std::unique(v.begin(), v.end()), v.end());
+    };
+    prep(xs, b.x0, b.x1);
+    prep(ys, ylo, yhi);
+    // Within a cell the thickness is linear in y and constant in x: the midpoint rule is exact.
+    for (size_t i = 0; i + 1 < xs.size(); ++i)
+      for (size_t j = 0; j + 1 < ys.size(); ++j)
+        vol += (xs[i + 1] - xs[i]) * (ys[j + 1] - ys[j]) *
+               analytic_thickness(s, p, (xs[i] + xs[i + 1]) / 2, (ys[j] + ys[j + 1]) / 2);
+  }
+  return vol;
+}
+
+}  // namespace popup90::csg

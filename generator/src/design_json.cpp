@@ -1,0 +1,319 @@
+// Strict reader/writer of *.popup.json (SPEC §2). Every error names the file and the JSON path.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "popup90/design.hpp"
+#include "popup90/error.hpp"
+
+namespace popup90 {
+
+using json = nlohmann::json;
+
+const char* to_string(FoldKind k) {
+  switch (k) {
+    case FoldKind::base: return "base";
+    case FoldKind::vertical: return "vertical";
+    case FoldKind::horizontal: return "horizontal";
+  }
+  return "?";
+}
+
+const Component* Design::find(int id) const {
+  for (const auto& c : components)
+    if (c.id == id) return &c;
+  return nullptr;
+}
+
+namespace {
+
+constexpr double kMaxLength = 100000.0;  // 100 m: anything larger is a typo, not a pop-up
+
+std::string describe(const json& j) {
+  std::string s = j.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+// Walks one JSON value with its path; errors carry "file: path: message".
+class Reader {
+ public:
+  Reader(const json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
+
+  [[noreturn]] void fail(const std::string& msg) const { throw Error(file_ + ": " + path_ + ": " + msg); }
+
+  const json& value() const { return j_; }
+  const std::string& path() const { return path_; }
+
+  Reader at(const std::string& key) const {
+    return Reader(j_.at(key), path_.empty() ? key : path_ + "." + key, file_);
+  }
+  Reader at(size_t i) const { return Reader(j_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
+
+  void expect_object(const std::set<std::string>& allowed, const std::set<std::string>& required) const {
+    if (!j_.is_object()) fail("expected an object, got " + describe(j_));
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      if (!allowed.count(it.key())) {
+        std::string list;
+        for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
+        throw Error(file_ + ": " + (path_.empty() ? "" : path_ + ".") + it.key() +
+                    ": unknown key (expected one of: " + list + ")");
+      }
+    }
+    for (const auto& k : required)
+      if (!j_.contains(k)) fail("missing required key \"" + k + "\"");
+  }
+  bool has(const std::string& k) const { return j_.contains(k); }
+
+  double number() const {
+    if (!j_.is_number()) fail("expected a number, got " + describe(j_));
+    const double v = j_.get<double>();
+    if (!std::isfinite(v)) fail("number is not finite");
+    return v;
+  }
+  double length(bool allow_zero_or_negative = false) const {
+    const double v = number();
+    if (!allow_zero_or_negative && v <= 0) fail("must be > 0, got " + describe(j_));
+    if (std::fabs(v) > kMaxLength) fail("is " + describe(j_) + " mm, more than the limit of 100000 mm");
+    return v;
+  }
+  long integer(long min) const {
+    if (!j_.is_number_integer()) fail("expected an integer, got " + describe(j_));
+    const auto v = j_.get<long long>();
+    if (v < min || v > 1000000000) fail("must be an integer >= " + std::to_string(min) + ", got " + describe(j_));
+    return static_cast<long>(v);
+  }
+  std::string string() const {
+    if (!j_.is_string()) fail("expected a string, got " + describe(j_));
+    return j_.get<std::string>();
+  }
+  std::array<double, 3> vec3(bool positive) const {
+    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers, got " + describe(j_));
+    std::array<double, 3> r{};
+    for (size_t i = 0; i < 3; ++i) r[i] = at(i).length(!positive);
+    return r;
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+  const std::string& file_;
+};
+
+// Parses text, rejecting duplicate keys (nlohmann keeps the last one silently).
+json parse_strict(const std::string& text, const std::string& file) {
+  struct Frame {
+    bool array;
+    size_t index = 0;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> st;
+  auto path = [&]() {
+    std::string p;
+    for (size_t i = 0; i + 1 < st.size(); ++i) {
+      if (st[i].array) p += "[" + std::to_string(st[i].index) + "]";
+      else p += (p.empty() ? "" : ".") + st[i].key;
+    }
+    return p;
+  };
+  auto element_done = [&]() {
+    if (!st.empty() && st.back().array) st.back().index++;
+  };
+  json::parser_callback_t cb = [&](int, json::parse_event_t ev, json& parsed) {
+    switch (ev) {
+      case json::parse_event_t::object_start: st.push_back(Frame{false, 0, {}, {}}); break;
+      case json::parse_event_t::array_start: st.push_back(Frame{true, 0, {}, {}}); break;
+      case json::parse_event_t::key: {
+        const std::string k = parsed.get<std::string>();
+        if (!st.back().keys.insert(k).second) {
+          std::string p = path();
+          throw Error(file + ": " + (p.empty() ? "" : p + ".") + k + ": duplicate key");
+        }
+        st.back().key = k;
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        st.pop_back();
+        element_done();
+        break;
+      case json::parse_event_t::value: element_done(); break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, cb);
+  } catch (const json::parse_error& e) {
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') line++, col = 1;
+      else col++;
+    }
+    std::string what = e.what();
+    auto pos = what.find("syntax error");
+    if (pos != std::string::npos) what = what.substr(pos);
+    throw Error(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON: " + what);
+  }
+}
+
+FoldKind parse_fold(const Reader& r) {
+  const std::string s = r.string();
+  if (s == "base") return FoldKind::base;
+  if (s == "vertical") return FoldKind::vertical;
+  if (s == "horizontal") return FoldKind::horizontal;
+  r.fail("must be \"base\", \"vertical\" or \"horizontal\", got \"" + s + "\"");
+}
+
+std::string stem_of(const std::string& path) {
+  std::string f = path.substr(path.find_last_of('/') + 1);
+  for (const char* ext : {".popup.json", ".json"}) {
+    const std::string e = ext;
+    if (f.size() > e.size() && f.compare(f.size() - e.size(), e.size(), e) == 0) return f.substr(0, f.size() - e.size());
+  }
+  return f;
+}
+
+}  // namespace
+
+Design parse_design(const std::string& text, const std::string& file) {
+  const json j = parse_strict(text, file);
+  const Reader root(j, "", file);
+  if (!j.is_object()) throw Error(file + ": expected a JSON object at the top level");
+  root.expect_object({"format", "name", "base", "target", "print", "components"}, {"format", "base", "components"});
+  Design d;
+  d.source_path = file;
+  if (root.at("format").string() != "popup90/1")
+    root.at("format").fail("unsupported format \"" + root.at("format").string() + "\" (expected \"popup90/1\")");
+  d.name = root.has("name") ? root.at("name").string() : stem_of(file);
+  if (d.name.empty() || d.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+    (root.has("name") ? root.at("name") : root).fail("name \"" + d.name + "\" must be letters, digits, '_' or '-' (it names the output files)");
+
+  const Reader b = root.at("base");
+  b.expect_object({"width", "height", "depth"}, {"width", "height", "depth"});
+  d.base = {b.at("width").length(), b.at("height").length(), b.at("depth").length()};
+
+  if (root.has("target")) {
+    const Reader t = root.at("target");
+    t.expect_object({"file", "scale", "up", "translate"}, {"file"});
+    Target tg;
+    tg.file = t.at("file").string();
+    if (tg.file.empty()) t.at("file").fail("must not be empty");
+    if (t.has("scale")) tg.scale = t.at("scale").length();
+    if (t.has("up")) {
+      const std::string up = t.at("up").string();
+      if (up != "z" && up != "y") t.at("up").fail("must be \"z\" or \"y\", got \"" + up + "\"");
+      tg.up = up[0];
+    }
+    if (t.has("translate")) tg.translate = t.at("translate").vec3(false);
+    d.target = tg;
+  }
+
+  if (root.has("print")) {
+    const Reader p = root.at("print");
+    p.expect_object({"T", "T_f", "g", "g_f", "nozzle", "bed"}, {});
+    auto opt = [&](const char* k, double& v) { if (p.has(k)) v = p.at(k).length(); };
+    opt("T", d.print.T);
+    opt("T_f", d.print.T_f);
+    opt("g", d.print.g);
+    opt("g_f", d.print.g_f);
+    opt("nozzle", d.print.nozzle);
+    if (p.has("bed")) d.print.bed = p.at("bed").vec3(true);
+    if (d.print.T_f >= d.print.T)
+      (p.has("T_f") ? p.at("T_f") : p).fail("hinge thickness T_f = " + fmt_len(d.print.T_f) +
+                                            " must be less than the patch thickness T = " + fmt_len(d.print.T));
+  }
+
+  const Reader cs = root.at("components");
+  if (!cs.value().is_array()) cs.fail("expected an array of components, got " + describe(cs.value()));
+  std::map<int, size_t> where;
+  for (size_t i = 0; i < cs.value().size(); ++i) {
+    const Reader c = cs.at(i);
+    c.expect_object({"id", "parent", "fold", "x", "width", "height", "depth"},
+                    {"id", "parent", "fold", "x", "width", "height", "depth"});
+    Component k;
+    k.id = static_cast<int>(c.at("id").integer(1));
+    k.parent = static_cast<int>(c.at("parent").integer(0));
+    k.fold = parse_fold(c.at("fold"));
+    k.x = c.at("x").length(true);
+    k.width = c.at("width").length();
+    k.height = c.at("height").length();
+    k.depth = c.at("depth").length();
+    if (auto [it, fresh] = where.emplace(k.id, i); !fresh)
+      c.at("id").fail("duplicate id " + std::to_string(k.id) + " (also components[" + std::to_string(it->second) + "])");
+    if (k.parent == k.id) c.at("parent").fail("component " + std::to_string(k.id) + " is its own parent");
+    if ((k.fold == FoldKind::base) != (k.parent == 0))
+      c.at("fold").fail(k.parent == 0 ? "a child of the base (parent 0) must use fold \"base\""
+                                      : "fold \"base\" is only for children of the base (parent 0), parent is " +
+                                            std::to_string(k.parent));
+    d.components.push_back(k);
+  }
+  // Parents must exist and the parent links must reach the base (no cycles).
+  for (size_t i = 0; i < d.components.size(); ++i) {
+    const Component& k = d.components[i];
+    if (k.parent != 0 && !where.count(k.parent))
+      cs.at(i).at("parent").fail("parent " + std::to_string(k.parent) + " is not a component of this design");
+    int p = k.parent;
+    for (size_t steps = 0; p != 0; ++steps) {
+      if (steps > d.components.size())
+        cs.at(i).at("parent").fail("parent links of component " + std::to_string(k.id) + " form a cycle");
+      p = d.components[where[p]].parent;
+    }
+  }
+  // Parents before children, otherwise file order (stable).
+  std::vector<Component> sorted;
+  std::set<int> placed{0};
+  while (sorted.size() < d.components.size())
+    for (const auto& k : d.components)
+      if (!placed.count(k.id) && placed.count(k.parent)) sorted.push_back(k), placed.insert(k.id);
+  d.components = std::move(sorted);
+  return d;
+}
+
+Design load_design(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot read the design file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_design(ss.str(), path);
+}
+
+namespace {
+std::string num(double v) {
+  double r = std::round(v * 1e6) / 1e6;
+  if (r == 0) r = 0;  // no "-0"
+  return json(r).dump();
+}
+std::string vec(const std::array<double, 3>& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
+}  // namespace
+
+std::string design_to_json(const Design& d) {
+  std::ostringstream o;
+  o << "{\n  \"format\": \"popup90/1\",\n  \"name\": " << json(d.name).dump() << ",\n";
+  o << "  \"base\": {\"width\": " << num(d.base.width) << ", \"height\": " << num(d.base.height)
+    << ", \"depth\": " << num(d.base.depth) << "},\n";
+  if (d.target) {
+    const Target& t = *d.target;
+    o << "  \"target\": {\"file\": " << json(t.file).dump() << ", \"scale\": " << num(t.scale) << ", \"up\": \""
+      << t.up << "\", \"translate\": " << vec(t.translate) << "},\n";
+  }
+  const PrintParams& p = d.print;
+  o << "  \"print\": {\"T\": " << num(p.T) << ", \"T_f\": " << num(p.T_f) << ", \"g\": " << num(p.g)
+    << ", \"g_f\": " << num(p.g_f) << ", \"nozzle\": " << num(p.nozzle) << ", \"bed\": " << vec(p.bed) << "},\n";
+  o << "  \"components\": [";
+  for (size_t i = 0; i < d.components.size(); ++i) {
+    const Component& c = d.components[i];
+    o << (i ? ",\n" : "\n") << "    {\"id\": " << c.id << ", \"parent\": " << c.parent << ", \"fold\": \""
+      << to_string(c.fold) << "\", \"x\": " << num(c.x) << ", \"width\": " << num(c.width)
+      << ", \"height\": " << num(c.height) << ", \"depth\": " << num(c.depth) << "}";
+  }
+  o << (d.components.empty() ? "]\n}\n" : "\n  ]\n}\n");
+  return o.str();
+}
+
+}  // namespace popup90

@@ -1,0 +1,16 @@
+#include "popup90/error.hpp"
+
+#include <cstdio>
+
+namespace popup90 {
+
+std::string fmt_len(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  std::string s = buf;
+  while (s.size() > 1 && s.back() == '0' && s[s.size() - 2] != '.') s.pop_back();
+  if (s == "-0.0") s = "0.0";
+  return s;
+}
+
+}  // namespace popup90

@@ -1,0 +1,212 @@
+#include "popup90/mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+#include "popup90/error.hpp"
+#include "popup90/files.hpp"
+
+namespace popup90 {
+
+namespace {
+
+struct VecKey {
+  size_t operator()(const Vec3& v) const {
+    size_t h = 0;
+    for (double c : {v.x, v.y, v.z}) {
+      uint64_t b;
+      std::memcpy(&b, &c, 8);
+      h = (h ^ b) * 1099511628211ull;
+    }
+    return h;
+  }
+};
+
+class Welder {
+ public:
+  explicit Welder(Mesh& m) : m_(m) {}
+  uint32_t add(const Vec3& v) {
+    const Vec3 k(v.x == 0 ? 0.0 : v.x, v.y == 0 ? 0.0 : v.y, v.z == 0 ? 0.0 : v.z);  // -0 == 0
+    auto [it, fresh] = idx_.emplace(k, static_cast<uint32_t>(m_.vertices.size()));
+    if (fresh) m_.vertices.push_back(k);
+    return it->second;
+  }
+
+ private:
+  Mesh& m_;
+  std::unordered_map<Vec3, uint32_t, VecKey> idx_;
+};
+
+}  // namespace
+
+Mesh read_stl(const std::string& path) {
+  const std::string data = read_text_file(path);
+  Mesh m;
+  Welder w(m);
+  auto finite = [&](const Vec3& v) {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+      throw Error(path + ": STL has a non-finite vertex coordinate");
+  };
+  if (data.size() >= 84) {
+    uint32_t n;
+    std::memcpy(&n, data.data() + 80, 4);
+    if (data.size() == 84 + 50ull * n) {
+      m.triangles.reserve(n);
+      for (uint32_t i = 0; i < n; ++i) {
+        const char* p = data.data() + 84 + 50ull * i + 12;
+        std::array<uint32_t, 3> t{};
+        for (int k = 0; k < 3; ++k) {
+          float f[3];
+          std::memcpy(f, p + 12 * k, 12);
+          const Vec3 v(f[0], f[1], f[2]);
+          finite(v);
+          t[k] = w.add(v);
+        }
+        m.triangles.push_back(t);
+      }
+      return m;
+    }
+  }
+  // ASCII
+  if (data.compare(0, 5, "solid") != 0)
+    throw Error(path + ": not an STL file (neither binary with a matching triangle count nor ASCII 'solid')");
+  std::istringstream in(data);
+  std::string tok;
+  std::vector<uint32_t> cur;
+  while (in >> tok) {
+    if (tok == "vertex") {
+      Vec3 v;
+      if (!(in >> v.x >> v.y >> v.z)) throw Error(path + ": malformed ASCII STL vertex");
+      finite(v);
+      cur.push_back(w.add(v));
+    } else if (tok == "endloop") {
+      if (cur.size() != 3) throw Error(path + ": ASCII STL facet without exactly 3 vertices");
+      m.triangles.push_back({cur[0], cur[1], cur[2]});
+      cur.clear();
+    }
+  }
+  return m;
+}
+
+void write_stl_binary(const std::string& path, const Mesh& m) {
+  std::string out(84 + 50 * m.triangles.size(), '\0');
+  const char header[] = "popup90 binary STL";
+  std::memcpy(out.data(), header, sizeof header - 1);
+  const uint32_t n = static_cast<uint32_t>(m.triangles.size());
+  std::memcpy(out.data() + 80, &n, 4);
+  for (size_t i = 0; i < m.triangles.size(); ++i) {
+    const auto& t = m.triangles[i];
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    Vec3 nrm = glm::cross(b - a, c - a);
+    const double len = glm::length(nrm);
+    if (len > 0) nrm /= len;
+    float f[12] = {float(nrm.x), float(nrm.y), float(nrm.z)};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& v = m.vertices[t[k]];
+      f[3 + 3 * k] = float(v.x), f[4 + 3 * k] = float(v.y), f[5 + 3 * k] = float(v.z);
+    }
+    std::memcpy(out.data() + 84 + 50 * i, f, 48);
+  }
+  write_file_atomic(path, out);
+}
+
+std::string MeshReport::summary() const {
+  std::ostringstream o;
+  o << triangles << " triangles, " << components << " component" << (components == 1 ? "" : "s") << ", volume "
+    << fmt_len(volume) << " mm3";
+  if (!closed_manifold())
+    o << "; NOT a closed manifold: " << boundary_edges << " boundary edges, " << nonmanifold_edges
+      << " non-manifold edges, " << misoriented_edges << " misoriented edges, " << nonmanifold_vertices
+      << " non-manifold vertices";
+  return o.str();
+}
+
+MeshReport analyze(const Mesh& m) {
+  MeshReport r;
+  r.vertices = m.vertices.size();
+  r.triangles = m.triangles.size();
+  if (!m.vertices.empty()) {
+    r.bbox.min = r.bbox.max = m.vertices[0];
+    for (const auto& v : m.vertices) r.bbox.min = glm::min(r.bbox.min, v), r.bbox.max = glm::max(r.bbox.max, v);
+  }
+  // Directed edge uses.
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  std::vector<uint32_t> parent(m.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& t : m.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { r.degenerate_triangles++; continue; }
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    r.volume += glm::dot(a, glm::cross(b, c)) / 6.0;
+    for (int k = 0; k < 3; ++k) {
+      directed[{t[k], t[(k + 1) % 3]}]++;
+      parent[find(t[k])] = find(t[(k + 1) % 3]);
+    }
+  }
+  for (const auto& [e, n] : directed) {
+    if (e.first > e.second && directed.count({e.second, e.first})) continue;  // counted from the other side
+    const auto rev = directed.find({e.second, e.first});
+    const int fwd = n, bwd = rev == directed.end() ? 0 : rev->second;
+    const int uses = fwd + bwd;
+    if (uses == 1) r.boundary_edges++;
+    else if (uses > 2) r.nonmanifold_edges++;
+    else if (fwd != 1 || bwd != 1) r.misoriented_edges++;
+  }
+  // Vertex fans: triangles around a vertex must form one edge-connected fan.
+  std::vector<std::vector<uint32_t>> around(m.vertices.size());
+  for (uint32_t i = 0; i < m.triangles.size(); ++i)
+    for (uint32_t v : m.triangles[i]) around[v].push_back(i);
+  for (uint32_t v = 0; v < around.size(); ++v) {
+    const auto& ts = around[v];
+    if (ts.empty()) continue;
+    // Union triangles sharing an edge through v (i.e. another common vertex).
+    std::vector<int> p(ts.size());
+    std::iota(p.begin(), p.end(), 0);
+    std::function<int(int)> f = [&](int x) { return p[x] == x ? x : p[x] = f(p[x]); };
+    std::map<uint32_t, int> by_other;
+    for (size_t i = 0; i < ts.size(); ++i)
+      for (uint32_t o : m.triangles[ts[i]]) {
+        if (o == v) continue;
+        auto [it, fresh] = by_other.emplace(o, static_cast<int>(i));
+        if (!fresh) p[f(static_cast<int>(i))] = f(it->second);
+      }
+    int fans = 0;
+    for (size_t i = 0; i < ts.size(); ++i) fans += f(static_cast<int>(i)) == static_cast<int>(i);
+    if (fans > 1) r.nonmanifold_vertices++;
+  }
+  std::vector<char> used(m.vertices.size(), 0);
+  for (const auto& t : m.triangles)
+    for (uint32_t v : t) used[v] = 1;
+  for (uint32_t v = 0; v < m.vertices.size(); ++v)
+    if (used[v] && find(v) == v) r.components++;
+  return r;
+}
+
+std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y) {
+  std::vector<double> zs;
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    const double d = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (d == 0) continue;  // vertical triangle: the ray grazes it
+    const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / d;
+    const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / d;
+    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+    zs.push_back(a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z));
+  }
+  std::sort(zs.begin(), zs.end());
+  std::vector<std::pair<double, double>> out;
+  for (size_t i = 0; i + 1 < zs.size(); i += 2) out.emplace_back(zs[i], zs[i + 1]);
+  return out;
+}
+
+}  // namespace popup90

@@ -1,0 +1,130 @@
+#include "popup90/openscad_runner.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "popup90/error.hpp"
+
+namespace popup90 {
+
+namespace {
+
+struct Captured {
+  int status = -1;
+  std::string out;
+  double seconds = 0;
+};
+
+// fork/exec with stdout+stderr on one pipe; `on_output` sees the text so far.
+template <class F>
+Captured capture(const std::vector<std::string>& argv, F on_tick) {
+  int fds[2];
+  if (pipe(fds) != 0) throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) throw Error(std::string("cannot fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    dup2(fds[1], 1);
+    dup2(fds[1], 2);
+    close(fds[0]);
+    close(fds[1]);
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    std::fprintf(stderr, "ERROR: cannot execute %s: %s\n", a[0], std::strerror(errno));
+    _exit(127);
+  }
+  close(fds[1]);
+  Captured c;
+  char buf[4096];
+  for (;;) {
+    pollfd p{fds[0], POLLIN, 0};
+    const int r = poll(&p, 1, 250);
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r > 0) {
+      const ssize_t n = read(fds[0], buf, sizeof buf);
+      if (n <= 0) break;
+      c.out.append(buf, static_cast<size_t>(n));
+    }
+    on_tick(c);
+  }
+  close(fds[0]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  return c;
+}
+
+std::string search_path(const std::string& exe) {
+  const char* p = std::getenv("PATH");
+  std::stringstream ss(p ? p : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    const std::string cand = (dir.empty() ? "." : dir) + "/" + exe;
+    if (access(cand.c_str(), X_OK) == 0) return cand;
+  }
+  return "";
+}
+
+std::string last_line(const std::string& s) {
+  size_t end = s.find_last_not_of("\r\n ");
+  if (end == std::string::npos) return "";
+  size_t begin = s.find_last_of('\n', end);
+  return s.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+}
+
+}  // namespace
+
+Openscad find_openscad(const std::string& explicit_path) {
+  Openscad o;
+  o.path = explicit_path.empty() ? search_path("openscad") : explicit_path;
+  if (o.path.empty())
+    throw Error("openscad not found on PATH: install it (Debian: apt-get install openscad) or pass --openscad PATH");
+  if (access(o.path.c_str(), X_OK) != 0) throw Error(o.path + ": openscad is not an executable file");
+  const Captured v = capture({o.path, "--version"}, [](const Captured&) {});
+  const auto pos = v.out.find("version ");
+  if (v.status != 0 || pos == std::string::npos)
+    throw Error(o.path + ": does not answer --version like openscad (exit " + std::to_string(v.status) + ": " +
+                last_line(v.out) + ")");
+  o.version = last_line(v.out.substr(pos + 8));
+  const Captured h = capture({o.path, "--help"}, [](const Captured&) {});
+  o.manifold = h.out.find("--backend") != std::string::npos && h.out.find("anifold") != std::string::npos;
+  return o;
+}
+
+OpenscadRun run_openscad(const Openscad& o, std::vector<std::string> args, bool progress) {
+  std::vector<std::string> argv{o.path};
+  if (o.manifold) argv.push_back("--backend=manifold");
+  argv.insert(argv.end(), args.begin(), args.end());
+  bool drew = false;
+  const Captured c = capture(argv, [&](const Captured& now) {
+    if (!progress) return;
+    std::string stage = last_line(now.out);
+    if (stage.size() > 60) stage = stage.substr(0, 57) + "...";
+    std::fprintf(stderr, "\r\033[K  openscad %s: %5.1f s  %s", o.version.c_str(), now.seconds, stage.c_str());
+    drew = true;
+  });
+  if (drew) std::fprintf(stderr, "\r\033[K");
+  OpenscadRun r;
+  r.exit_code = c.status;
+  r.seconds = c.seconds;
+  r.log = c.out;
+  std::stringstream ss(c.out);
+  std::string line;
+  while (std::getline(ss, line))
+    if (line.find("ERROR:") != std::string::npos || line.find("WARNING:") != std::string::npos) r.problems.push_back(line);
+  return r;
+}
+
+}  // namespace popup90

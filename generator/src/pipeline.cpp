@@ -1,0 +1,154 @@
+#include "popup90/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "popup90/builder.hpp"
+#include "popup90/error.hpp"
+#include "popup90/files.hpp"
+#include "popup90/openscad_runner.hpp"
+#include "popup90/scad_emitter.hpp"
+
+namespace popup90 {
+
+namespace fs = std::filesystem;
+
+void parse_define(const std::string& def, std::map<std::string, double>& overrides) {
+  const auto eq = def.find('=');
+  if (eq == std::string::npos || eq == 0) throw Error("-D " + def + ": expected NAME=VALUE");
+  const std::string name = def.substr(0, eq), value = def.substr(eq + 1);
+  static const char* params[] = {"T", "T_f", "g", "g_f", "nozzle"};
+  if (std::find(std::begin(params), std::end(params), name) == std::end(params)) return;
+  try {
+    size_t used = 0;
+    const double v = std::stod(value, &used);
+    if (used != value.size() || !std::isfinite(v) || v <= 0) throw std::invalid_argument(value);
+    overrides[name] = v;
+  } catch (const std::exception&) {
+    throw Error("-D " + def + ": " + name + " must be a number > 0");
+  }
+}
+
+Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides) {
+  Design d = load_design(design_path);
+  for (const auto& [k, v] : overrides) {
+    if (k == "T") d.print.T = v;
+    else if (k == "T_f") d.print.T_f = v;
+    else if (k == "g") d.print.g = v;
+    else if (k == "g_f") d.print.g_f = v;
+    else if (k == "nozzle") d.print.nozzle = v;
+  }
+  if (d.print.T_f >= d.print.T)
+    throw Error("T_f = " + fmt_len(d.print.T_f) + " must be less than T = " + fmt_len(d.print.T));
+  if (d.target)
+    throw Error(design_path + ": target: designs with a target mesh are not supported yet (planar pop-ups only)");
+  Kinematics k(d);
+  Prepared p{d, k, check_constraints(d, k), {}, 0};
+  double m = std::numeric_limits<double>::infinity();
+  for (const auto& g : k.components())
+    if (g.id != 0) m = std::min({m, g.a, g.b, g.attached.w - g.b, g.attached.v - g.a});
+  p.min_length = std::isfinite(m) ? std::floor(m * 1000) / 1000 : std::min(d.base.height, d.base.depth);
+  p.program = build_planar(p.design, p.kin);
+  return p;
+}
+
+namespace {
+
+std::string summary_of(const Design& d) {
+  return std::to_string(d.components.size()) + " component" + (d.components.size() == 1 ? "" : "s") + " on a " +
+         fmt_len(d.base.width) + " x " + fmt_len(d.base.height) + " x " + fmt_len(d.base.depth) +
+         " mm base (width x wall height x floor depth)";
+}
+
+// Writes a generated file unless the user edited the existing one (then only with force).
+void write_generated(const std::string& path, const std::string& text, bool force) {
+  if (file_exists(path) && !force) {
+    const std::string old = read_text_file(path);
+    if (old == text) return;
+    if (!is_generated_by_popup90(old))
+      throw Error(path + ": exists and was not written by popup90; not overwriting it (use --force)");
+    if (!is_unedited(old))
+      throw Error(path + ": was edited since popup90 wrote it; not overwriting it (use --force, or keep your copy elsewhere)");
+  }
+  write_file_atomic(path, text);
+}
+
+}  // namespace
+
+std::string generate(const Prepared& p, const GenerateOptions& o) {
+  ensure_directory(o.out_dir);
+  ScadOptions so;
+  so.standalone = o.standalone;
+  so.source = fs::path(p.design.source_path).filename().string();
+  so.summary = summary_of(p.design);
+  so.min_length = p.min_length;
+  const std::string scad = (fs::path(o.out_dir) / (p.design.name + ".scad")).string();
+  const std::string text = emit_scad(p.program, so);
+  if (!o.standalone) {
+    // The library is ours: refresh it unless the user turned it into their own file.
+    const std::string lib = (fs::path(o.out_dir) / "popup90.scad").string();
+    if (!file_exists(lib) || o.force || read_text_file(lib).find("LibFile: popup90.scad") != std::string::npos)
+      write_file_atomic(lib, scad_library_text());
+    else
+      throw Error(lib + ": exists and is not popup90's library; not overwriting it (use --force)");
+  }
+  write_generated(scad, text, o.force);
+  return scad;
+}
+
+RenderResult render(const Prepared& p, const RenderOptions& o) {
+  if (o.part != "print" && o.part != "folded") throw Error("--part must be print or folded, got " + o.part);
+  const fs::path stl(o.stl_path);
+  if (stl.extension() != ".stl") throw Error(o.stl_path + ": the output must be an .stl file");
+  const std::string dir = stl.parent_path().empty() ? "." : stl.parent_path().string();
+  const Openscad os = find_openscad(o.openscad);
+  RenderResult r;
+  r.openscad_version = os.version;
+  r.scad_path = generate(p, {dir, o.standalone, o.force});
+
+  const std::string tmp = (fs::path(dir) / ("." + stl.stem().string() + ".openscad.stl")).string();
+  std::vector<std::string> args{"-o", tmp, "--export-format", "binstl", "-D", "part=\"" + o.part + "\""};
+  char th[64];
+  std::snprintf(th, sizeof th, "theta=%.6g", o.theta);
+  args.insert(args.end(), {"-D", th});
+  for (const auto& d : o.defines) args.insert(args.end(), {"-D", d});
+  args.push_back(r.scad_path);
+  if (o.progress)
+    std::fprintf(stderr, "popup90: rendering %s (%s) with openscad %s (%s backend)\n", r.scad_path.c_str(),
+                 o.part.c_str(), os.version.c_str(), os.manifold ? "Manifold" : "CGAL");
+  const OpenscadRun run = run_openscad(os, args, o.progress);
+  r.openscad_seconds = run.seconds;
+  auto fail = [&](const std::string& why) {
+    std::remove(tmp.c_str());
+    throw Error(why);
+  };
+  if (run.exit_code != 0 || !run.problems.empty()) {
+    std::string msg = "openscad failed on " + r.scad_path + " (exit " + std::to_string(run.exit_code) + ")";
+    for (const auto& l : run.problems) msg += "\n  " + l;
+    if (run.problems.empty()) msg += "\n" + run.log;
+    fail(msg);
+  }
+  if (!file_exists(tmp)) fail("openscad produced no STL for " + r.scad_path + "\n" + run.log);
+  Mesh mesh;
+  try {
+    mesh = read_stl(tmp);
+  } catch (const Error& e) {
+    fail(std::string("openscad wrote an unreadable STL: ") + e.what());
+  }
+  std::remove(tmp.c_str());
+  r.report = analyze(mesh);
+  if (mesh.triangles.empty()) fail("openscad produced an empty mesh for " + r.scad_path);
+  if (o.part == "print") {
+    if (!r.report.closed_manifold()) fail(o.stl_path + ": the print solid is not a closed manifold: " + r.report.summary());
+    if (r.report.components != 1)
+      fail(o.stl_path + ": the print solid falls apart into " + std::to_string(r.report.components) + " pieces");
+    if (std::fabs(r.report.bbox.min.z) > 1e-4)
+      fail(o.stl_path + ": the print solid does not sit on the bed (z min = " + fmt_len(r.report.bbox.min.z) + ")");
+  }
+  write_stl_binary(o.stl_path, mesh);
+  return r;
+}
+
+}  // namespace popup90

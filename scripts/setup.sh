@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs everything popup90 needs to build, run and test on Debian 12 (run as root).
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+pkgs=(
+  build-essential cmake ninja-build pkg-config git
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
+  libglm-dev doctest-dev nlohmann-json3-dev libcli11-dev libfmt-dev libkainjow-mustache-dev
+  openscad xvfb xauth
+)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+echo "setup: dependencies present"
