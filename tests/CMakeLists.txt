@@ -1,1 +1,35 @@
-# placeholder, filled below
+find_package(doctest REQUIRED)
+
+set(TEST_DEFS POPUP90_SOURCE_DIR="${CMAKE_SOURCE_DIR}" POPUP90_SHARED_DIR="${POPUP90_SHARED_DIR}")
+
+add_executable(popup90_unit unit/main.cpp unit/test_kinematics.cpp unit/test_design_json.cpp
+                            unit/test_constraints.cpp unit/test_csg_mesh.cpp)
+target_link_libraries(popup90_unit PRIVATE popup90_core doctest::doctest)
+target_compile_definitions(popup90_unit PRIVATE ${TEST_DEFS})
+foreach(suite kinematics design constraints csg mesh)
+  add_test(NAME unit.${suite} COMMAND popup90_unit --test-suite=${suite})
+endforeach()
+
+add_executable(popup90_reference reference/test_prototype.cpp)
+target_link_libraries(popup90_reference PRIVATE popup90_core doctest::doctest)
+target_compile_definitions(popup90_reference PRIVATE ${TEST_DEFS})
+add_test(NAME reference.prototype_bunny COMMAND popup90_reference)
+set_tests_properties(reference.prototype_bunny PROPERTIES SKIP_RETURN_CODE 77)
+
+add_executable(popup90_e2e unit/main.cpp e2e/test_render.cpp)
+target_link_libraries(popup90_e2e PRIVATE popup90_core doctest::doctest)
+target_compile_definitions(popup90_e2e PRIVATE ${TEST_DEFS} POPUP90_BIN="$<TARGET_FILE:popup90>")
+add_dependencies(popup90_e2e popup90)
+foreach(ex single siblings tree)
+  add_test(NAME e2e.render.${ex} COMMAND popup90_e2e "--test-case=render ${ex}")
+  set_tests_properties(e2e.render.${ex} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${ex})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${ex})
+endforeach()
+foreach(pair "standalone|a standalone*" "guards|an edited*")
+  string(REPLACE "|" ";" pair ${pair})
+  list(GET pair 0 name)
+  list(GET pair 1 filter)
+  add_test(NAME e2e.${name} COMMAND popup90_e2e "--test-case=${filter}")
+  set_tests_properties(e2e.${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${name})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${name})
+endforeach()

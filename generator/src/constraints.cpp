@@ -140,12 +140,15 @@ std::vector<Violation> check_constraints(const Design& d, const Kinematics& k) {
                 kid_list + " (widened by g = " + fmt_len(p.g) + ") leave no hinge");
         continue;
       }
-      for (const auto& s : pieces)
+      for (const auto& s : pieces) {
+        // An uncut fold as wide as the component is the minimum-width rule's business.
+        if (kids.empty() && g.id != 0 && s.x0 <= g.x0 + kTol && s.x1 >= g.x1 - kTol) continue;
         if (s.x1 - s.x0 < p.nozzle - kTol)
           add(g.id, Rule::fold_length,
               fold_name + " keeps a hinge of " + fmt_len(s.x1 - s.x0) + " mm at x " + range(s.x0, s.x1) +
                   " < nozzle = " + fmt_len(p.nozzle) + (kids.empty() ? "" : " (next to component" +
                   std::string(kids.size() > 1 ? "s " : " ") + kid_list + ")"));
+      }
     }
   }
 

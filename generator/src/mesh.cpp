@@ -193,19 +193,31 @@ MeshReport analyze(const Mesh& m) {
 }
 
 std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y) {
-  std::vector<double> zs;
+  // Hits with the side they cross: faces looking down (-z) enter material, faces looking up
+  // leave it. A ray through an edge or vertex hits several triangles of one face at the same z:
+  // those count once.
+  std::vector<std::pair<double, int>> hits;
   for (const auto& t : m.triangles) {
     const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
-    const double d = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    const double d = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);  // 2 x signed xy area
     if (d == 0) continue;  // vertical triangle: the ray grazes it
     const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / d;
     const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / d;
     if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-    zs.push_back(a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z));
+    hits.emplace_back(a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z), d > 0 ? -1 : +1);  // d > 0: normal up: exit
   }
-  std::sort(zs.begin(), zs.end());
+  std::sort(hits.begin(), hits.end());
+  hits.erase(std::unique(hits.begin(), hits.end(),
+                         [](const auto& p, const auto& q) { return p.second == q.second && std::abs(p.first - q.first) < 1e-9; }),
+             hits.end());
   std::vector<std::pair<double, double>> out;
-  for (size_t i = 0; i + 1 < zs.size(); i += 2) out.emplace_back(zs[i], zs[i + 1]);
+  int depth = 0;
+  double start = 0;
+  for (const auto& [z, s] : hits) {
+    if (depth == 0 && s > 0) start = z;
+    depth += s;
+    if (depth == 0 && s < 0) out.emplace_back(start, z);
+  }
   return out;
 }
 

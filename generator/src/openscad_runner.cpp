@@ -108,8 +108,9 @@ OpenscadRun run_openscad(const Openscad& o, std::vector<std::string> args, bool 
   if (o.manifold) argv.push_back("--backend=manifold");
   argv.insert(argv.end(), args.begin(), args.end());
   bool drew = false;
+  const bool tty = progress && isatty(2);  // a status line only where someone watches it
   const Captured c = capture(argv, [&](const Captured& now) {
-    if (!progress) return;
+    if (!tty) return;
     std::string stage = last_line(now.out);
     if (stage.size() > 60) stage = stage.substr(0, 57) + "...";
     std::fprintf(stderr, "\r\033[K  openscad %s: %5.1f s  %s", o.version.c_str(), now.seconds, stage.c_str());

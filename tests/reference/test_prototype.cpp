@@ -1,0 +1,112 @@
+// Checks against the paper's prototype data in ../shared (never committed to this repository).
+// Exits 77 (ctest: skipped) with a clear message when the data is absent.
+#define DOCTEST_CONFIG_IMPLEMENT
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "popup90/constraints.hpp"
+#include "popup90/kinematics.hpp"
+#include "popup90/prototype_layout.hpp"
+
+using namespace popup90;
+
+namespace {
+
+std::string shared_dir() {
+  const char* env = std::getenv("POPUP90_SHARED");
+  return env ? env : POPUP90_SHARED_DIR;
+}
+std::string layout_path() { return shared_dir() + "/data/reference/bunny_layout.txt"; }
+
+Design bunny() { return import_prototype_layout(layout_path(), {100, 73.483635, 44.757919}, 10); }
+
+// prototype-analysis.md §1.7, prototype frame (mm): id, x0, x1, a, b, V fold org, H fold org,
+// convex (y, z), flat z of H fold / convex / V fold.
+struct Row {
+  int id;
+  double x0, x1, a, b;
+  double vo[3], ho[3];
+  double cy, cz;
+  double zH, zC, zV;
+};
+const Row kTable[] = {
+    {1, 10.000, 39.492, 58.154, 14.559, {10, 0, 14.559}, {10, 58.154, 0}, 58.154, 14.559, -58.154, -43.596, 14.559},
+    {3, 40.309, 47.017, 39.052, 21.451, {40.309, 0, 21.451}, {40.309, 39.052, 0}, 39.052, 21.451, -39.052, -17.600, 21.451},
+    {4, 47.663, 64.786, 37.081, 24.000, {47.663, 0, 24.000}, {47.663, 37.081, 0}, 37.081, 24.000, -37.081, -13.081, 24.000},
+    {6, 65.415, 88.701, 37.461, 14.187, {65.415, 0, 14.187}, {65.415, 37.461, 0}, 37.461, 14.187, -37.461, -23.274, 14.187},
+    {2, 31.258, 50.775, 3.937, 8.306, {31.258, 58.154, 8.306}, {31.258, 62.091, 0}, 62.091, 8.306, -62.091, -53.785, -49.848},
+    {5, 52.043, 64.786, 30.871, 3.873, {52.043, 0, 27.873}, {52.043, 30.871, 24.000}, 30.871, 27.873, -6.871, -2.998, 27.873},
+    {7, 65.409, 69.755, 35.349, 9.401, {65.409, 0, 23.588}, {65.409, 35.349, 14.187}, 35.349, 23.588, -21.162, -11.761, 23.588},
+};
+
+// SPEC §1: (x, y, z)_proto -> (x, -z, y).
+Vec3 from_proto(const double p[3]) { return {p[0], -p[2], p[1]}; }
+
+constexpr double kTol = 1e-3 + 5e-4;  // the table is rounded to 3 decimals
+
+}  // namespace
+
+TEST_CASE("bunny layout import reproduces every number of prototype-analysis table 1.7") {
+  const Design d = bunny();
+  REQUIRE(d.components.size() == 7);
+  const Kinematics k(d);
+  for (const Row& r : kTable) {
+    CAPTURE(r.id);
+    const auto& g = k.component(r.id);
+    CHECK(std::abs(g.x0 - r.x0) < kTol);
+    CHECK(std::abs(g.x1 - r.x1) < kTol);
+    CHECK(std::abs(g.a - r.a) < kTol);
+    CHECK(std::abs(g.b - r.b) < kTol);
+    const Vec3 vo = from_proto(r.vo), ho = from_proto(r.ho);
+    for (int i = 0; i < 3; ++i) {
+      CHECK(std::abs(g.vfold.origin[i] - vo[i]) < kTol);
+      CHECK(std::abs(g.hfold.origin[i] - ho[i]) < kTol);
+    }
+    // Convex fold (y, z)_proto -> our (y, z) = (-z_proto, y_proto).
+    const auto V = k.rect90({r.id, PatchKind::vertical});
+    CHECK(std::abs(V[3].y - -r.cz) < kTol);
+    CHECK(std::abs(V[3].z - r.cy) < kTol);
+    // Flat positions: proto z -> our y' = -z.
+    CHECK(std::abs(g.Y_H - -r.zH) < kTol);
+    CHECK(std::abs(g.Y_C - -r.zC) < kTol);
+    CHECK(std::abs(g.Y_V - -r.zV) < kTol);
+  }
+}
+
+TEST_CASE("the bunny layout passes every constraint") {
+  const Design d = bunny();
+  const auto v = check_constraints(d, Kinematics(d));
+  for (const auto& x : v) MESSAGE(x.str());
+  CHECK(v.empty());
+}
+
+TEST_CASE("a layout whose last line has no newline still yields every component") {
+  const std::string tmp = "layout_no_newline.txt";
+  std::FILE* in = std::fopen(layout_path().c_str(), "rb");
+  REQUIRE(in);
+  std::string text;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, in)) > 0;) text.append(buf, n);
+  std::fclose(in);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  std::FILE* out = std::fopen(tmp.c_str(), "wb");
+  std::fwrite(text.data(), 1, text.size(), out);
+  std::fclose(out);
+  const Design d = import_prototype_layout(tmp, {100, 73.483635, 44.757919}, 10);
+  std::remove(tmp.c_str());
+  CHECK(d.components.size() == 7);
+  CHECK(d.components.back().id == 7);
+}
+
+int main(int argc, char** argv) {
+  if (!std::filesystem::exists(layout_path())) {
+    std::printf("SKIPPED: the prototype's reference data is not at %s (it lives in ../shared beside the repository and "
+                "is never committed; set POPUP90_SHARED to its folder)\n",
+                layout_path().c_str());
+    return 77;
+  }
+  doctest::Context ctx(argc, argv);
+  return ctx.run();
+}

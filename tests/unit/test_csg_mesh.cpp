@@ -1,0 +1,116 @@
+#include <doctest/doctest.h>
+
+#include <cstdio>
+
+#include "helpers.hpp"
+#include "popup90/builder.hpp"
+#include "popup90/csg.hpp"
+#include "popup90/mesh.hpp"
+
+using namespace popup90;
+
+namespace {
+
+// Axis-aligned box as 12 outward triangles.
+void add_box(Mesh& m, Vec3 a, Vec3 b) {
+  const uint32_t o = static_cast<uint32_t>(m.vertices.size());
+  for (int i = 0; i < 8; ++i) m.vertices.push_back({i & 1 ? b.x : a.x, i & 2 ? b.y : a.y, i & 4 ? b.z : a.z});
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (auto& t : f) m.triangles.push_back({o + t[0], o + t[1], o + t[2]});
+}
+
+}  // namespace
+
+TEST_SUITE("csg") {
+  TEST_CASE("expressions print as readable OpenSCAD") {
+    using csg::Expr;
+    CHECK((Expr(10) - Expr::of(csg::g)).scad() == "10 - $g");
+    CHECK((Expr::of(csg::g_f) * 0.5).scad() == "$g_f / 2");
+    CHECK((Expr(-1.25) + Expr::of(csg::T, 2)).scad() == "-1.25 + 2 * $T");
+    CHECK(Expr(0).scad() == "0");
+    CHECK(Expr(-0.0).scad() == "0");
+    PrintParams p;
+    p.g = 0.7;
+    CHECK((Expr(10) - Expr::of(csg::g)).eval(p) == doctest::Approx(9.3));
+  }
+
+  TEST_CASE("analytic volume of one component matches the hand formula") {
+    const Design d = test::make_design({80, 50, 40}, {{1, 0, FoldKind::base, 20, 40, 30, 20}});
+    const Kinematics k(d);
+    const csg::Program prog = build_planar(d, k);
+    const PrintParams p = d.print;
+    const double T = p.T, Tf = p.T_f, gf = p.g_f, g = p.g;
+    // Base: (card minus the hole of width 40 + 2g over the footprint length 50) x T, minus the
+    // underside of the centred base-fold web outside the hole.
+    const double base = (80 * 90 - (40 + 2 * g) * 50) * T - (80 - (40 + 2 * g)) * gf * (T - Tf);
+    // A patch of length L with concave web g_f, convex web g_f/2 and a 45° bevel:
+    auto patch = [&](double L) {
+      const double body = (L - gf - gf / 2) * T - (T - gf / 2) * (T - gf / 2) / 2;  // bevel removes a triangle
+      return 40 * (body + (gf + gf / 2) * Tf);
+    };
+    CHECK(csg::analytic_volume(prog, p) == doctest::Approx(base + patch(30) + patch(20)).epsilon(1e-12));
+  }
+
+  TEST_CASE("the builder cuts every component out of every ancestor patch it overlaps") {
+    const Design d = test::tree_design();
+    const Kinematics k(d);
+    const csg::Program prog = build_planar(d, k);
+    REQUIRE(prog.patches.size() == 2 + 2 * d.components.size());
+    auto cuts_of = [&](const std::string& module) {
+      for (const auto& s : prog.patches)
+        if (s.module == module) return s.cuts.size();
+      FAIL("no module " << module);
+      return size_t{0};
+    };
+    CHECK(cuts_of("base_floor") == 2);         // 1, and 2 which reaches below 1's footprint
+    CHECK(cuts_of("base_wall") == 2);          // 1, and 3 which reaches above it
+    CHECK(cuts_of("patch_1_vertical") == 2);   // 2 and 4 (4 reaches above 2's footprint)
+    CHECK(cuts_of("patch_1_horizontal") == 1); // 3
+    CHECK(cuts_of("patch_3_vertical") == 1);   // overhang beyond H(1)
+  }
+}
+
+TEST_SUITE("mesh") {
+  TEST_CASE("a box is a closed manifold with its volume; two boxes are two components") {
+    Mesh m;
+    add_box(m, {0, 0, 0}, {2, 3, 4});
+    MeshReport r = analyze(m);
+    CHECK(r.closed_manifold());
+    CHECK(r.components == 1);
+    CHECK(r.volume == doctest::Approx(24));
+    add_box(m, {5, 0, 0}, {6, 1, 1});
+    r = analyze(m);
+    CHECK(r.components == 2);
+    CHECK(r.volume == doctest::Approx(25));
+    CHECK(r.bbox.max.x == 6);
+  }
+
+  TEST_CASE("an open or non-manifold mesh is reported") {
+    Mesh m;
+    add_box(m, {0, 0, 0}, {1, 1, 1});
+    m.triangles.pop_back();
+    CHECK(analyze(m).boundary_edges == 3);
+    Mesh two;
+    add_box(two, {0, 0, 0}, {1, 1, 1});
+    add_box(two, {1, 1, 0}, {2, 2, 1});  // touching along an edge
+    // Weld by writing and reading back.
+    write_stl_binary("edge_touch.stl", two);
+    const MeshReport r = analyze(read_stl("edge_touch.stl"));
+    std::remove("edge_touch.stl");
+    CHECK(!r.closed_manifold());
+    CHECK(r.nonmanifold_edges + r.nonmanifold_vertices > 0);
+  }
+
+  TEST_CASE("z intervals by ray parity") {
+    Mesh m;
+    add_box(m, {0, 0, 0}, {2, 2, 1});
+    add_box(m, {0, 0, 3}, {2, 2, 5});
+    const auto iv = z_intervals(m, 0.7, 1.1);
+    REQUIRE(iv.size() == 2);
+    CHECK(iv[0].first == doctest::Approx(0));
+    CHECK(iv[0].second == doctest::Approx(1));
+    CHECK(iv[1].second == doctest::Approx(5));
+    CHECK(z_intervals(m, 3, 1).empty());
+  }
+}
