@@ -12,9 +12,12 @@ endforeach()
 
 add_executable(popup90_reference reference/test_prototype.cpp)
 target_link_libraries(popup90_reference PRIVATE popup90_core doctest::doctest)
-target_compile_definitions(popup90_reference PRIVATE ${TEST_DEFS})
+target_compile_definitions(popup90_reference PRIVATE ${TEST_DEFS} POPUP90_BIN="$<TARGET_FILE:popup90>")
+add_dependencies(popup90_reference popup90)
 add_test(NAME reference.prototype_bunny COMMAND popup90_reference)
-set_tests_properties(reference.prototype_bunny PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(reference.prototype_bunny PROPERTIES SKIP_RETURN_CODE 77
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/reference)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/reference)
 
 add_executable(popup90_e2e unit/main.cpp e2e/test_render.cpp)
 target_link_libraries(popup90_e2e PRIVATE popup90_core doctest::doctest)

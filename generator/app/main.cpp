@@ -90,8 +90,9 @@ int main(int argc, char** argv) {
     if (*check) {
       const Prepared p = prepare(design, overrides_of(defines));
       if (int rc = report_violations(p, false)) return rc;
-      std::printf("%s: %zu components, all constraints hold (T %s, g %s, nozzle %s)\n", design.c_str(),
-                  p.design.components.size(), fmt_len(p.design.print.T).c_str(), fmt_len(p.design.print.g).c_str(),
+      const size_t n = p.design.components.size();
+      std::printf("%s: %zu component%s, all constraints hold (T %s, g %s, nozzle %s)\n", design.c_str(), n,
+                  n == 1 ? "" : "s", fmt_len(p.design.print.T).c_str(), fmt_len(p.design.print.g).c_str(),
                   fmt_len(p.design.print.nozzle).c_str());
       return 0;
     }

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "../e2e/checks.hpp"
 #include "popup90/constraints.hpp"
+#include "popup90/files.hpp"
 #include "popup90/kinematics.hpp"
 #include "popup90/prototype_layout.hpp"
 
@@ -98,6 +100,31 @@ TEST_CASE("a layout whose last line has no newline still yields every component"
   std::remove(tmp.c_str());
   CHECK(d.components.size() == 7);
   CHECK(d.components.back().id == 7);
+}
+
+TEST_CASE("the imported bunny layout renders as a planar pop-up: one closed manifold matching the analytic solid") {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::absolute("reference_out");
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string design = (out / "bunny.popup.json").string();
+  const test::Cmd imp = test::run(std::string(POPUP90_BIN) + " import-layout " + layout_path() +
+                                  " --base 100,73.483635,44.757919 --scale 10 -o " + design);
+  INFO(imp.out);
+  REQUIRE(imp.rc == 0);
+  const test::Cmd ren = test::run(std::string(POPUP90_BIN) + " render " + design + " -o " + (out / "bunny.stl").string());
+  INFO(ren.out);
+  REQUIRE(ren.rc == 0);
+  const Prepared prep = prepare(design);
+  const Mesh m = read_stl((out / "bunny.stl").string());
+  const MeshReport r = analyze(m);
+  CHECK(r.closed_manifold());
+  CHECK(r.components == 1);
+  const double analytic = csg::analytic_volume(prep.program, prep.design.print);
+  CHECK(std::abs(r.volume - analytic) / analytic < 1e-3);
+  CHECK(r.bbox.max.y == doctest::Approx(73.483635).epsilon(1e-6));
+  test::check_thickness_field(m, prep, prep.design.print);
+  test::check_hinges(m, prep, prep.design.print);
 }
 
 int main(int argc, char** argv) {

@@ -1,0 +1,113 @@
+// Shared checks of rendered meshes against the analytic solid (e2e and reference tests).
+#pragma once
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+
+#include "popup90/constraints.hpp"
+#include "popup90/mesh.hpp"
+#include "popup90/openscad_runner.hpp"
+#include "popup90/pipeline.hpp"
+
+namespace popup90::test {
+
+
+struct Cmd {
+  int rc;
+  std::string out;
+};
+
+inline Cmd run(const std::string& cmd) {
+  const std::string log = "e2e_cmd.log";
+  const int st = std::system((cmd + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+}
+
+inline std::string example(const std::string& name) { return std::string(POPUP90_SOURCE_DIR) + "/examples/" + name + "/" + name + ".popup.json"; }
+
+// Runs openscad on a generated file the way a maker would, with -D definitions.
+inline Mesh openscad_render(const std::string& scad, const std::string& stl, const std::vector<std::string>& defs) {
+  std::vector<std::string> args{"-o", stl, "--export-format", "binstl"};
+  for (const auto& d : defs) args.insert(args.end(), {"-D", d});
+  args.push_back(scad);
+  const OpenscadRun r = run_openscad(find_openscad(""), args, false);
+  INFO(r.log);
+  REQUIRE(r.exit_code == 0);
+  for (const auto& p : r.problems) FAIL_CHECK("openscad: " << p);
+  return read_stl(stl);
+}
+
+inline double measured_thickness(const Mesh& m, double x, double y, double* top) {
+  double t = 0;
+  *top = -1e9;
+  for (auto [z0, z1] : z_intervals(m, x, y)) t += z1 - z0, *top = std::max(*top, z1);
+  return t;
+}
+
+inline double expected_thickness(const csg::Program& prog, const PrintParams& p, double x, double y) {
+  double t = 0;
+  for (const auto& s : prog.patches) t += csg::analytic_thickness(s, p, x, y);
+  return t;
+}
+
+// The mesh's thickness field equals the analytic one on a grid (away from discontinuities).
+inline void check_thickness_field(const Mesh& m, const Prepared& prep, const PrintParams& p) {
+  const Rect c = prep.kin.card();
+  int probed = 0;
+  for (double x = c.x0 + 0.1234; x < c.x1; x += 0.937)
+    for (double y = c.y0 + 0.0789; y < c.y1; y += 0.913) {
+      const double e = expected_thickness(prep.program, p, x, y);
+      bool smooth = true;
+      for (double dx : {-0.06, 0.06})
+        for (double dy : {-0.06, 0.06}) smooth &= std::abs(expected_thickness(prep.program, p, x + dx, y + dy) - e) < 1e-12;
+      if (!smooth) continue;
+      double top;
+      const double got = measured_thickness(m, x, y, &top);
+      INFO("at x = " << x << ", y = " << y);
+      CHECK(got == doctest::Approx(e).epsilon(1e-4));
+      if (e > 0) CHECK(top == doctest::Approx(p.T).epsilon(1e-5));
+      ++probed;
+    }
+  CHECK(probed > 1000);
+}
+
+// Every hinge web is exactly T_f thick at the top surface; the slab beside it is T.
+inline void check_hinges(const Mesh& m, const Prepared& prep, const PrintParams& p) {
+  auto web = [&](double x, double y, const char* what) {
+    double top;
+    const double t = measured_thickness(m, x, y, &top);
+    INFO(what << " at x = " << x << ", y = " << y);
+    CHECK(t == doctest::Approx(p.T_f).epsilon(1e-4));
+    CHECK(top == doctest::Approx(p.T).epsilon(1e-5));
+  };
+  auto longest = [](const std::vector<HingePiece>& v) {
+    REQUIRE(!v.empty());
+    return *std::max_element(v.begin(), v.end(), [](auto& a, auto& b) { return a.x1 - a.x0 < b.x1 - b.x0; });
+  };
+  const auto base_piece = longest(hinge_pieces(prep.kin, p, 0, PatchKind::vertical));
+  web((base_piece.x0 + base_piece.x1) / 2, p.g_f / 4, "base fold web (wall side)");
+  web((base_piece.x0 + base_piece.x1) / 2, -p.g_f / 4, "base fold web (floor side)");
+  for (const auto& g : prep.kin.components()) {
+    if (g.id == 0) continue;
+    const auto pv = longest(hinge_pieces(prep.kin, p, g.id, PatchKind::vertical));
+    const auto ph = longest(hinge_pieces(prep.kin, p, g.id, PatchKind::horizontal));
+    web((pv.x0 + pv.x1) / 2, g.Y_V + p.g_f / 2, "concave web of V");
+    web((ph.x0 + ph.x1) / 2, g.Y_H - p.g_f / 2, "concave web of H");
+    web((g.x0 + g.x1) / 2, g.Y_C - p.g_f / 4, "convex web, V side");
+    web((g.x0 + g.x1) / 2, g.Y_C + p.g_f / 4, "convex web, H side");
+    double top;
+    CHECK(measured_thickness(m, (pv.x0 + pv.x1) / 2, g.Y_V + p.g_f + 0.3, &top) == doctest::Approx(p.T).epsilon(1e-4));
+  }
+}
+
+}  // namespace popup90::test
