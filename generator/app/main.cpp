@@ -52,25 +52,26 @@ int main(int argc, char** argv) {
   check->add_option("design", design, "the *.popup.json design")->required();
   check->add_option("-D", defines, "override a print parameter, e.g. -D T=3");
 
-  auto* gen = app.add_subcommand("generate", "write the parametric OpenSCAD file (and its library)");
-  gen->add_option("design", design, "the *.popup.json design")->required();
-  gen->add_option("-o,--output", out, "output folder")->required();
-  gen->add_flag("--standalone", standalone, "inline the library into the .scad");
-  gen->add_flag("--force", force, "overwrite a .scad you edited");
-  gen->add_flag("--allow-invalid", allow_invalid, "generate even when constraints are violated");
-  gen->add_option("-D", defines, "override a print parameter for this file's defaults, e.g. -D T=3");
-
-  auto* ren = app.add_subcommand("render", "generate and render the STL with the openscad CLI");
-  ren->add_option("design", design, "the *.popup.json design")->required();
-  ren->add_option("-o,--output", out, "output STL (the .scad is written beside it)")->required();
+  // generate and render both turn a design into files.
+  auto writer = [&](const char* cmd, const char* help, const char* output, const char* define_help) {
+    auto* sub = app.add_subcommand(cmd, help);
+    sub->add_option("design", design, "the *.popup.json design")->required();
+    sub->add_option("-o,--output", out, output)->required();
+    sub->add_option("-D", defines, define_help);
+    sub->add_flag("--standalone", standalone, "inline the library into the .scad");
+    sub->add_flag("--force", force, "overwrite a .scad you edited");
+    sub->add_flag("--allow-invalid", allow_invalid, "go on even when constraints are violated");
+    return sub;
+  };
+  auto* gen = writer("generate", "write the parametric OpenSCAD file (and its library)", "output folder",
+                     "override a print parameter for this file's defaults, e.g. -D T=3");
+  auto* ren = writer("render", "generate and render the STL with the openscad CLI",
+                     "output STL (the .scad is written beside it)",
+                     "define a .scad variable for this render, e.g. -D T=3 (passed to openscad)");
   ren->add_option("--part", part, "print (flat, bed at z = 0) or folded (at --theta)")->check(CLI::IsMember({"print", "folded"}));
   ren->add_option("--theta", theta, "opening angle for --part folded (90..180)")->check(CLI::Range(90.0, 180.0));
-  ren->add_option("-D", defines, "define a .scad variable for this render, e.g. -D T=3 (passed to openscad)");
   ren->add_option("--openscad", openscad, "openscad executable (default: from PATH)");
-  ren->add_flag("--standalone", standalone, "inline the library into the .scad");
-  ren->add_flag("--force", force, "overwrite a .scad you edited");
   ren->add_flag("-q,--quiet", quiet, "no progress output");
-  ren->add_flag("--allow-invalid", allow_invalid, "render even when constraints are violated");
 
   auto* imp = app.add_subcommand("import-layout", "convert the prototype's layout file into a design");
   imp->add_option("layout", layout, "the prototype's LAYOUT.txt")->required();
