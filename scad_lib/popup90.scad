@@ -101,16 +101,75 @@ module p90_slab(x, y, hinge, bevel=false, lip=[0, 0], T=$T, T_f=$T_f) {
 
 // Module: p90_cut()
 // Usage:
-//   p90_cut(x, y, [T=]);
+//   p90_cut(x, y, [top=], [T=]);
 // Description:
 //   The box removed by a cut-out or gap: x in [x[0], x[1]], y in [y[0], y[1]], through the whole
-//   slab (z from -T - 1 to 1). Subtract it from a patch.
+//   slab (z from -T - 1 up to top, above any relief it must clear). Subtract it from a patch.
 // Arguments:
 //   x = [x0, x1].
 //   y = [y0, y1].
+//   top = upper end of the cut. Default: 1
 //   T = patch thickness. Default: $T
 // Example:
 //   difference() { p90_slab([0, 20], [0, 15], [0.5, 0.25], T=2, T_f=0.2); p90_cut([5, 8], [3, 9], T=2); }
-module p90_cut(x, y, T=$T) {
-  translate([x[0], y[0], -T - 1]) cube([x[1] - x[0], y[1] - y[0], T + 2]);
+module p90_cut(x, y, top=1, T=$T) {
+  translate([x[0], y[0], -T - 1]) cube([x[1] - x[0], y[1] - y[0], T + 1 + top]);
+}
+
+// Module: p90_flatten()
+// Usage:
+//   p90_flatten(kind, pivot) children();
+// Description:
+//   The inverse of p90_pose(kind, pivot, 90): lays a patch body given in the popped-up
+//   (theta = 90) frame into the flat frame, where the print is assembled.
+// Arguments:
+//   kind = "vertical" or "horizontal".
+//   pivot = concave fold origin [x, y, z] at theta = 90.
+// Example:
+//   p90_flatten("vertical", [0, 0, 0]) cube([10, 2, 30]);  // a wall slab, unfolded onto the bed
+module p90_flatten(kind, pivot) {
+  assert(kind == "vertical" || kind == "horizontal", str("p90_flatten: unknown kind ", kind));
+  flat = p90_fold_motion(180, pivot);
+  if (kind == "horizontal")
+    translate(flat - pivot) children();
+  else
+    translate(flat) rotate([-90, 0, 0]) translate(-pivot) children();
+}
+
+// Module: p90_box()
+// Usage:
+//   p90_box(x, y, z);
+// Description:
+//   The axis-aligned box [x[0], x[1]] x [y[0], y[1]] x [z[0], z[1]]: sweep regions and blocks of
+//   the spatial segmentation (paper Eq. 3-4), in the popped-up frame.
+// Arguments:
+//   x = [x0, x1].
+//   y = [y0, y1].
+//   z = [z0, z1].
+// Example:
+//   p90_box([0, 10], [-5, 0], [2, 8]);
+module p90_box(x, y, z) {
+  translate([x[0], y[0], z[0]]) cube([x[1] - x[0], y[1] - y[0], z[1] - z[0]]);
+}
+
+// Module: p90_outline_cut()
+// Usage:
+//   p90_outline_cut(x, y, [top=], [g=], [T=]) children();
+// Description:
+//   The cut-out a component leaves in its ancestors' patches: the outline of its children (its
+//   trimmed patches, flat frame) projected onto the bed, offset by g, kept within the band
+//   x in [x[0], x[1]], y in [y[0], y[1]] (so it never crosses the component's own concave
+//   hinges), through the slab from z = -T - 1 up to top. Subtract it from a patch.
+// Arguments:
+//   x = [x0, x1] band along the folds (the component's width widened by g).
+//   y = [y0, y1] band across the folds (the component's flat footprint).
+//   top = upper end of the cut. Default: 1
+//   g = the gap. Default: $g
+//   T = patch thickness. Default: $T
+module p90_outline_cut(x, y, top=1, g=$g, T=$T) {
+  translate([0, 0, -T - 1]) linear_extrude(height = T + 1 + top)
+    intersection() {
+      offset(delta = g) projection() children();
+      translate([x[0], y[0]]) square([x[1] - x[0], y[1] - y[0]]);
+    }
 }

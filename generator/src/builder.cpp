@@ -86,6 +86,9 @@ csg::Program build_planar(const Design& d, const Kinematics& k) {
       s.cuts.push_back({Expr(f.x0) - g, Expr(f.x1) + g, f.y0, f.y1,
                         "cut-out of component " + std::to_string(dg.id) + " (footprint widened by g in x)"});
     }
+    std::vector<csg::NodeP> parts{csg::slab_node(s.slab)};
+    for (const auto& c : s.cuts) parts.push_back(csg::cut_node(c));
+    s.body = parts.size() == 1 ? parts[0] : csg::subtract(parts);
     prog.patches.push_back(std::move(s));
   }
   return prog;

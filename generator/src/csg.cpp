@@ -114,3 +114,80 @@ double analytic_volume(const Program& prog, const PrintParams& p) {
 }
 
 }  // namespace popup90::csg
+
+namespace popup90::csg {
+
+namespace {
+NodeP make(Node n) { return std::make_shared<const Node>(std::move(n)); }
+NodeP group(Node::Op op, std::vector<NodeP> kids, std::string comment) {
+  Node n;
+  n.op = op;
+  n.kids = std::move(kids);
+  n.comment = std::move(comment);
+  return make(std::move(n));
+}
+}  // namespace
+
+NodeP unite(std::vector<NodeP> kids, std::string c) { return group(Node::Op::unite, std::move(kids), std::move(c)); }
+NodeP intersect(std::vector<NodeP> kids, std::string c) { return group(Node::Op::intersect, std::move(kids), std::move(c)); }
+NodeP subtract(std::vector<NodeP> kids, std::string c) { return group(Node::Op::subtract, std::move(kids), std::move(c)); }
+
+NodeP slab_node(const Slab& s) {
+  Node n;
+  n.op = Node::Op::slab;
+  n.slab = s;
+  return make(std::move(n));
+}
+NodeP cut_node(const Cut& c, double top) {
+  Node n;
+  n.op = Node::Op::cut;
+  n.cut = c;
+  n.top = top;
+  n.comment = c.why;
+  return make(std::move(n));
+}
+NodeP box_node(const Box& b, std::string comment) {
+  Node n;
+  n.op = Node::Op::box;
+  n.box = b;
+  n.comment = std::move(comment);
+  return make(std::move(n));
+}
+NodeP target_node() {
+  Node n;
+  n.op = Node::Op::target;
+  return make(std::move(n));
+}
+NodeP to_folded(PatchKind kind, const Vec3& pivot, NodeP child) {
+  Node n;
+  n.op = Node::Op::to_folded;
+  n.kind = kind;
+  n.pivot = pivot;
+  n.kids = {std::move(child)};
+  return make(std::move(n));
+}
+NodeP to_flat(PatchKind kind, const Vec3& pivot, NodeP child) {
+  Node n;
+  n.op = Node::Op::to_flat;
+  n.kind = kind;
+  n.pivot = pivot;
+  n.kids = {std::move(child)};
+  return make(std::move(n));
+}
+NodeP call(const std::string& module) {
+  Node n;
+  n.op = Node::Op::call;
+  n.name = module;
+  return make(std::move(n));
+}
+NodeP outline_cut(const Cut& band, std::vector<NodeP> solids, double top, std::string comment) {
+  Node n;
+  n.op = Node::Op::outline_cut;
+  n.cut = band;
+  n.kids = std::move(solids);
+  n.top = top;
+  n.comment = std::move(comment);
+  return make(std::move(n));
+}
+
+}  // namespace popup90::csg

@@ -27,13 +27,59 @@ std::string slab_call(const csg::Slab& s) {
   return o.str();
 }
 
-std::string body_of(const csg::PatchSolid& p) {
-  if (p.cuts.empty()) return slab_call(p.slab);
+std::string vec3(const Vec3& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
+
+// Prints a node at `indent`; statements end with ';' or a block.
+void print_node(std::ostringstream& o, const csg::Node& n, int indent) {
+  using Op = csg::Node::Op;
+  const std::string pad(indent, ' ');
+  const std::string note = n.comment.empty() ? "" : "  // " + n.comment;
+  auto block = [&](const char* head) {
+    o << pad << head << " {" << note << "\n";
+    for (const auto& k : n.kids) print_node(o, *k, indent + 2);
+    o << pad << "}\n";
+  };
+  switch (n.op) {
+    case Op::unite: block("union()"); break;
+    case Op::intersect: block("intersection()"); break;
+    case Op::subtract: block("difference()"); break;
+    case Op::slab: o << pad << slab_call(n.slab) << note << "\n"; break;
+    case Op::cut:
+      o << pad << "p90_cut(x=" << pair(n.cut.x0, n.cut.x1) << ", y=" << pair(n.cut.y0, n.cut.y1)
+        << (n.top != 1 ? ", top=" + num(n.top) : "") << ");" << note << "\n";
+      break;
+    case Op::box:
+      o << pad << "p90_box(x=" << pair(n.box.x0, n.box.x1) << ", y=" << pair(n.box.y0, n.box.y1)
+        << ", z=" << pair(n.box.z0, n.box.z1) << ");" << note << "\n";
+      break;
+    case Op::target: o << pad << "target();" << note << "\n"; break;
+    case Op::call: o << pad << n.name << "();" << note << "\n"; break;
+    case Op::to_folded:
+    case Op::to_flat: {
+      const std::string head = n.op == Op::to_folded
+                                   ? "p90_pose(\"" + std::string(to_string(n.kind)) + "\", " + vec3(n.pivot) + ", 90)"
+                                   : "p90_flatten(\"" + std::string(to_string(n.kind)) + "\", " + vec3(n.pivot) + ")";
+      if (n.kids.size() == 1 && n.kids[0]->op != Op::unite && n.comment.empty()) {
+        std::ostringstream inner;
+        print_node(inner, *n.kids[0], indent + 2);
+        o << pad << head << "\n" << inner.str();
+      } else {
+        block(head.c_str());
+      }
+      break;
+    }
+    case Op::outline_cut: {
+      const std::string head = "p90_outline_cut(x=" + pair(n.cut.x0, n.cut.x1) + ", y=" + pair(n.cut.y0, n.cut.y1) +
+                               (n.top != 1 ? ", top=" + num(n.top) : "") + ")";
+      block(head.c_str());
+      break;
+    }
+  }
+}
+
+std::string body_text(const csg::Node& n) {
   std::ostringstream o;
-  o << "difference() {\n  " << slab_call(p.slab) << "\n";
-  for (const auto& c : p.cuts)
-    o << "  p90_cut(x=" << pair(c.x0, c.x1) << ", y=" << pair(c.y0, c.y1) << ");  // " << c.why << "\n";
-  o << "}";
+  print_node(o, n, 2);
   return o.str();
 }
 
@@ -105,10 +151,20 @@ std::string emit_scad(const csg::Program& prog, const ScadOptions& opt) {
     e.set("pivot", "[" + num(p.pivot.x) + ", " + num(p.pivot.y) + ", " + num(p.pivot.z) + "]");
     e.set("module", p.module);
     e.set("doc", p.doc);
-    e.set("body", body_of(p));
+    e.set("body", body_text(*p.body));
     patches.push_back(e);
   }
   d.set("patches", patches);
+  list modules;
+  for (const auto& m : prog.modules) {
+    data e;
+    e.set("module", m.name);
+    e.set("doc", m.doc);
+    e.set("body", body_text(*m.body));
+    modules.push_back(e);
+  }
+  d.set("modules", modules);
+  d.set("target_file", prog.target_file);
   return stamp_hash(tmpl.render(d));
 }
 

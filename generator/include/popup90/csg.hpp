@@ -53,21 +53,78 @@ struct Slab {
   std::array<double, 2> lip{0, 0};
 };
 
-// One patch: slab minus cuts, placed at θ by the rigid pose of its PatchRef.
+// Axis-aligned box (90° frame or flat frame, by context).
+struct Box {
+  Expr x0, x1, y0, y1, z0, z1;
+};
+
+// A node of the CSG tree. Lengths are expressions; `comment` is written beside it in the .scad.
+struct Node;
+using NodeP = std::shared_ptr<const Node>;
+struct Node {
+  enum class Op {
+    unite, intersect, subtract,  // children; subtract: first minus the others
+    slab,                        // Slab in the flat frame
+    cut,                         // Cut in the flat frame (through the slab)
+    box,                         // Box
+    target,                      // the target mesh, placed in the 90° frame
+    to_folded,                   // child (flat frame) posed at 90°: p90_pose(kind, pivot, 90)
+    to_flat,                     // child (90° frame) laid flat: inverse of to_folded
+    call,                        // the named module `name`
+    outline_cut,                 // projection of the children (flat) offset by g, within band, through the slab
+  };
+  Op op{};
+  std::vector<NodeP> kids;
+  Slab slab;
+  Cut cut;
+  Box box;
+  PatchKind kind = PatchKind::vertical;
+  Vec3 pivot{0, 0, 0};
+  std::string name;  // call
+  double top = 1;    // cut / outline_cut: upper z of the cut in the flat frame
+  std::string comment;
+};
+
+NodeP unite(std::vector<NodeP> kids, std::string comment = {});
+NodeP intersect(std::vector<NodeP> kids, std::string comment = {});
+NodeP subtract(std::vector<NodeP> kids, std::string comment = {});
+NodeP slab_node(const Slab& s);
+NodeP cut_node(const Cut& c, double top = 1);
+NodeP box_node(const Box& b, std::string comment = {});
+NodeP target_node();
+NodeP to_folded(PatchKind kind, const Vec3& pivot, NodeP child);
+NodeP to_flat(PatchKind kind, const Vec3& pivot, NodeP child);
+NodeP call(const std::string& module);
+NodeP outline_cut(const Cut& band, std::vector<NodeP> solids, double top, std::string comment);
+
+// A named module of the generated file.
+struct Module {
+  std::string name;
+  std::string doc;
+  NodeP body;
+  bool two_d = false;
+};
+
+// One patch: its body in the flat frame, placed at θ by the rigid pose of its PatchRef.
 struct PatchSolid {
   PatchRef ref;
   std::string module;  // "patch_3_vertical", "base_wall"
   std::string doc;     // what it is, for the generated comment
   Vec3 pivot;          // concave fold origin at 90° (pose centre)
-  Slab slab;
-  std::vector<Cut> cuts;
+  Slab slab;           // its rectangle slab (flat frame)
+  std::vector<Cut> cuts;  // planar cut-outs and gaps (flat frame)
+  NodeP body;          // the whole patch solid (flat frame)
+  bool planar = true;  // body == slab − cuts (the analytic volume applies)
 };
 
 struct Program {
   std::string name;
   PrintParams defaults;
   Rect card;
+  std::string target_file;       // "" for planar designs; else the cleaned target beside the .scad
+  std::vector<Module> modules;   // helpers the patches call, in dependency order
   std::vector<PatchSolid> patches;
+  std::vector<std::string> notes;  // decisions the generator took (fallbacks, islands), for the report
 };
 
 constexpr double kLip = 0.01;  // overlap of hinge webs into their neighbours (mm)
