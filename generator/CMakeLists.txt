@@ -17,13 +17,16 @@ add_library(popup90_core STATIC
   src/files.cpp
   src/kinematics.cpp
   src/mesh.cpp
+  src/native_engine.cpp
   src/openscad_runner.cpp
   src/pipeline.cpp
   src/prototype_layout.cpp
   src/scad_emitter.cpp
+  src/target_mesh.cpp
   ${RES_OUT})
 target_include_directories(popup90_core PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/resources)
-target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
+target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PkgConfig::polyclipping)
+# CGAL headers are slow to compile: only native_engine.cpp and target_mesh.cpp include them.
 target_compile_definitions(popup90_core PUBLIC POPUP90_VERSION="${PROJECT_VERSION}")
 target_compile_options(popup90_core PRIVATE -Wall -Wextra)
 

@@ -6,6 +6,7 @@ pkgs=(
   build-essential cmake ninja-build pkg-config git
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
   libglm-dev doctest-dev nlohmann-json3-dev libcli11-dev libfmt-dev libkainjow-mustache-dev
+  libpolyclipping-dev libcgal-demo
   openscad xvfb xauth
 )
 missing=()

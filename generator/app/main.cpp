@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("popup90 ") + POPUP90_VERSION);
   app.require_subcommand(1);
 
-  std::string design, out, layout, base, name, openscad, part = "print";
+  std::string design, out, layout, base, name, openscad, part = "print", engine = "openscad";
   double scale = 1, theta = 90;
   bool force = false, standalone = false, quiet = false, allow_invalid = false;
   std::vector<std::string> defines;
@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
                      "define a .scad variable for this render, e.g. -D T=3 (passed to openscad)");
   ren->add_option("--part", part, "print (flat, bed at z = 0) or folded (at --theta)")->check(CLI::IsMember({"print", "folded"}));
   ren->add_option("--theta", theta, "opening angle for --part folded (90..180)")->check(CLI::Range(90.0, 180.0));
+  ren->add_option("--engine", engine, "openscad (the openscad CLI) or native (CGAL, print part)")
+      ->check(CLI::IsMember({"openscad", "native"}));
   ren->add_option("--openscad", openscad, "openscad executable (default: from PATH)");
   ren->add_flag("-q,--quiet", quiet, "no progress output");
 
@@ -110,6 +112,7 @@ int main(int argc, char** argv) {
       RenderOptions o;
       o.stl_path = out;
       o.openscad = openscad;
+      o.engine = engine;
       o.part = part;
       o.theta = theta;
       o.defines = defines;
@@ -117,8 +120,7 @@ int main(int argc, char** argv) {
       o.force = force;
       o.progress = !quiet;
       const RenderResult r = render(p, o);
-      std::printf("wrote %s: %s (openscad %s: %.1f s)\n", out.c_str(), r.report.summary().c_str(),
-                  r.openscad_version.c_str(), r.openscad_seconds);
+      std::printf("wrote %s: %s (%s: %.1f s)\n", out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
       return 0;
     }
     if (*imp) {

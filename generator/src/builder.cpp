@@ -1,97 +1,333 @@
-// Planar geometry (paper §5 without a target; prototype analysis §3.2–3.4):
-//  - every patch is a slab of thickness T with a T_f web on top over its hinge gaps
-//    (g_f on the child side of concave folds, g_f/2 each side of convex folds, centred on the base fold);
-//  - convex folds get the 45° bevel;
-//  - every component's footprint, widened by g in X only (its ends are its own hinges), is cut
-//    out of each ancestor patch it overlaps;
+// The geometry of paper §5 (prototype analysis §3), as a CSG tree:
+//  - every patch is a slab of thickness T with a T_f web on top over its hinge gaps (g_f on the
+//    child side of concave folds, g_f/2 each side of convex folds, centred on the base fold) and
+//    the 45° bevel at convex folds;
+//  - with a target: each non-base slab is trimmed by the target at 90° (slab ∩ target), unless
+//    that would lose a hinge or split the patch (then it keeps its rectangle, and says so);
+//  - relief: the patch's sweep region minus the blocks of the components before it (front to back
+//    for vertical patches, top to bottom for horizontal ones), intersected with the target;
+//  - every component's outline (trimmed patches projected flat, holes filled) offset by g is cut out
+//    of each ancestor patch it overlaps, within its footprint band (never across its own hinges);
+//    planar components cut their footprint widened by g in x;
 //  - where a component overhangs the patch its concave fold is hinged to, a full-thickness strip
-//    g long is cut at that end so it does not fuse with unrelated material beyond.
+//    g long is cut at that end so it does not fuse with unrelated material beyond;
+//  - pieces of a patch not connected to its concave hinge (islands) are removed.
 #include "popup90/builder.hpp"
 
 #include <algorithm>
+#include <map>
 
 #include "popup90/error.hpp"
+#include "popup90/native_engine.hpp"
 
 namespace popup90 {
 
 namespace {
 
 using csg::Expr;
+using csg::NodeP;
 constexpr double kOverhangTol = 0.01;  // overhangs below this (interactive-drag residue) hang over a gap anyway
+constexpr double kEps = csg::kLip;     // overlaps that keep unions manifold
 
-std::string ref_name(const Kinematics& k, PatchRef r) {
+std::string ref_name(PatchRef r) {
   if (r.component == 0) return r.kind == PatchKind::vertical ? "the base wall" : "the base floor";
-  (void)k;
   return std::string("the ") + to_string(r.kind) + " patch of component " + std::to_string(r.component);
+}
+std::string short_name(PatchRef r) {
+  return r.component == 0 ? (r.kind == PatchKind::vertical ? "wall" : "floor")
+                          : std::to_string(r.component) + "_" + to_string(r.kind);
 }
 
 bool contains(const Rect& outer, const Rect& inner) {
   return inner.x0 >= outer.x0 && inner.x1 <= outer.x1 && inner.y0 >= outer.y0 && inner.y1 <= outer.y1;
 }
 
-}  // namespace
+// x intervals covered by the solid, merged.
+std::vector<std::pair<double, double>> x_cover(const Solid& s) {
+  std::vector<std::pair<double, double>> iv;
+  for (const Solid& c : s.components()) iv.emplace_back(c.bbox().min.x, c.bbox().max.x);
+  std::sort(iv.begin(), iv.end());
+  std::vector<std::pair<double, double>> out;
+  for (auto& i : iv) {
+    if (!out.empty() && i.first <= out.back().second + 1e-9) out.back().second = std::max(out.back().second, i.second);
+    else out.push_back(i);
+  }
+  return out;
+}
 
-csg::Program build_planar(const Design& d, const Kinematics& k) {
-  csg::Program prog;
-  prog.name = d.name;
-  prog.defaults = d.print;
-  prog.card = k.card();
+class Builder {
+ public:
+  Builder(const Design& d, const Kinematics& k, const Mesh* target)
+      : d_(d), k_(k), target_(target), eng_(prog_, d.print, target) {
+    prog_.name = d.name;
+    prog_.defaults = d.print;
+    prog_.card = k.card();
+    if (target) prog_.target_file = d.name + ".target.stl";
+    top_ = std::max(d.base.height, d.base.depth) + 1.0;
+  }
+
+  csg::Program run() {
+    std::vector<PatchRef> refs{{0, PatchKind::vertical}, {0, PatchKind::horizontal}};
+    for (const auto& c : d_.components) refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
+    for (const PatchRef& r : refs) prog_.patches.push_back(base_solid(r));
+    if (target_) {
+      for (auto& s : prog_.patches)
+        if (s.ref.component != 0) trim(s);
+      segment();
+    }
+    for (auto& s : prog_.patches) assemble(s);
+    return std::move(prog_);
+  }
+
+ private:
+  const Design& d_;
+  const Kinematics& k_;
+  const Mesh* target_;
+  csg::Program prog_;
+  NativeEngine eng_;
+  double top_ = 1;
+  std::map<std::string, bool> trimmed_;           // module name -> trimmed (else rectangle)
+  std::map<std::string, NodeP> relief_;           // patch module -> relief node (90° frame)
+  std::map<int, std::vector<NodeP>> outline_;     // component -> its flat solids for outline cuts
+  std::map<int, std::vector<std::vector<std::array<double, 2>>>> fill_;
+
   const Expr g = Expr::of(csg::g), g_f = Expr::of(csg::g_f);
-  const double margin = d.print.g + 1.0;  // x test for cuts that may matter when g is tuned
 
-  std::vector<PatchRef> refs{{0, PatchKind::vertical}, {0, PatchKind::horizontal}};
-  for (const auto& c : d.components) refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
+  void note(const std::string& s) { prog_.notes.push_back(s); }
 
-  for (const PatchRef& r : refs) {
-    const ComponentGeometry& cg = k.component(r.component);
-    const Rect fr = k.flat_rect(r);
+  // Slab, documentation and overhang strips: everything a patch has without a target.
+  csg::PatchSolid base_solid(PatchRef r) {
+    const ComponentGeometry& cg = k_.component(r.component);
+    const Rect fr = k_.flat_rect(r);
     csg::PatchSolid s;
     s.ref = r;
-    s.pivot = k.pivot(r);
+    s.pivot = k_.pivot(r);
     const bool vert = r.kind == PatchKind::vertical;
     if (r.component == 0) {
       s.module = vert ? "base_wall" : "base_floor";
       s.slab = {0, cg.x1, 0, vert ? cg.a : -cg.b, g_f * 0.5, 0.0, false, {vert ? csg::kLip : 0.0, 0.0}};
       s.doc = std::string(vert ? "Base wall" : "Base floor") + ": x [0, " + fmt_len(cg.x1) + "], flat y [" +
               fmt_len(fr.y0) + ", " + fmt_len(fr.y1) + "]; the base fold web is centred on y = 0.";
-    } else {
-      s.module = "patch_" + std::to_string(r.component) + "_" + to_string(r.kind);
-      const double yc = vert ? cg.Y_V : cg.Y_H;
-      s.slab = {cg.x0, cg.x1, yc, cg.Y_C, g_f, g_f * 0.5, true, {csg::kLip, vert ? csg::kLip : 0.0}};
-      const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
-      s.doc = std::string(vert ? "Vertical" : "Horizontal") + " patch of component " + std::to_string(r.component) +
-              ": x [" + fmt_len(cg.x0) + ", " + fmt_len(cg.x1) + "], flat y [" + fmt_len(fr.y0) + ", " +
-              fmt_len(fr.y1) + "]; concave fold at y = " + fmt_len(yc) + " hinged to " + ref_name(k, sup) +
-              ", convex fold at y = " + fmt_len(cg.Y_C) + ".";
-      // Overhang beyond the support of this patch's concave fold.
-      const ComponentGeometry& sg = k.component(sup.component);
-      const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc) - g, y1 = vert ? Expr(yc) + g : Expr(yc + 1.0);
-      if (cg.x1 - sg.x1 > kOverhangTol)
-        s.cuts.push_back({sg.x1, cg.x1 + 1.0, y0, y1,
-                          "overhang beyond " + ref_name(k, sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
-      if (sg.x0 - cg.x0 > kOverhangTol)
-        s.cuts.push_back({cg.x0 - 1.0, sg.x0, y0, y1,
-                          "overhang beyond " + ref_name(k, sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, gap g"});
+      return s;
     }
-    // Cut-outs of descendants that overlap this patch in the flat state; a cut-out inside
-    // another one already made (for every g) is skipped.
+    s.module = "patch_" + short_name(r);
+    const double yc = vert ? cg.Y_V : cg.Y_H;
+    s.slab = {cg.x0, cg.x1, yc, cg.Y_C, g_f, g_f * 0.5, true, {csg::kLip, vert ? csg::kLip : 0.0}};
+    const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
+    s.doc = std::string(vert ? "Vertical" : "Horizontal") + " patch of component " + std::to_string(r.component) +
+            ": x [" + fmt_len(cg.x0) + ", " + fmt_len(cg.x1) + "], flat y [" + fmt_len(fr.y0) + ", " +
+            fmt_len(fr.y1) + "]; concave fold at y = " + fmt_len(yc) + " hinged to " + ref_name(sup) +
+            ", convex fold at y = " + fmt_len(cg.Y_C) + ".";
+    const ComponentGeometry& sg = k_.component(sup.component);
+    const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc) - g, y1 = vert ? Expr(yc) + g : Expr(yc + 1.0);
+    if (cg.x1 - sg.x1 > kOverhangTol)
+      s.cuts.push_back({sg.x1, cg.x1 + 1.0, y0, y1,
+                        "overhang beyond " + ref_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
+    if (sg.x0 - cg.x0 > kOverhangTol)
+      s.cuts.push_back({cg.x0 - 1.0, sg.x0, y0, y1,
+                        "overhang beyond " + ref_name(sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, gap g"});
+    return s;
+  }
+
+  // Outline trimming (SPEC §4.3): slab ∩ target at 90°, kept only if it keeps both hinges and
+  // stays in one piece.
+  void trim(csg::PatchSolid& s) {
+    const ComponentGeometry& cg = k_.component(s.ref.component);
+    const bool vert = s.ref.kind == PatchKind::vertical;
+    const std::string name = "trimmed_" + short_name(s.ref);
+    NodeP body = csg::intersect({csg::to_folded(s.ref.kind, s.pivot, csg::slab_node(s.slab)), csg::target_node()});
+    prog_.modules.push_back({name, "Outline trimming of " + ref_name(s.ref) + ": its slab at 90° intersected with the target.", body});
+    const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, csg::call(name)));
+    const PrintParams& p = d_.print;
+    std::string why;
+    if (flat.empty()) {
+      why = "the target does not reach the slab";
+    } else if (const size_t n = flat.components().size(); n > 1) {
+      why = "trimming splits it into " + std::to_string(n) + " pieces";
+    } else {
+      // Hinge zones: the web layer next to the concave fold and at the convex fold.
+      const double dir = vert ? 1 : -1, yc = vert ? cg.Y_V : cg.Y_H;
+      const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
+      const ComponentGeometry& sg = k_.component(sup.component);
+      auto zone = [&](double ya, double yb) {
+        const Solid z = eng_.box({{cg.x0 - 1, std::min(ya, yb), -p.T_f - kEps}, {cg.x1 + 1, std::max(ya, yb), kEps}});
+        return x_cover(eng_.intersect(flat, z));
+      };
+      double concave = 0, convex = 0, shortest = 1e9;
+      for (auto [a, b] : zone(yc, yc + dir * p.g_f)) {
+        const double l = std::min(b, sg.x1) - std::max(a, sg.x0);
+        if (l > 0) concave = std::max(concave, l), shortest = std::min(shortest, l);
+      }
+      for (auto [a, b] : zone(cg.Y_C, cg.Y_C - dir * p.g_f / 2)) convex = std::max(convex, b - a);
+      if (concave < p.nozzle) why = "its concave hinge would be " + fmt_len(concave) + " mm long (< nozzle " + fmt_len(p.nozzle) + ")";
+      else if (shortest < p.nozzle) why = "a piece of its concave hinge would be " + fmt_len(shortest) + " mm long (< nozzle)";
+      else if (convex < p.nozzle) why = "its convex hinge would be " + fmt_len(convex) + " mm long (< nozzle)";
+    }
+    trimmed_[s.module] = why.empty();
+    if (!why.empty()) {
+      note("component " + std::to_string(cg.id) + ", " + to_string(s.ref.kind) + " patch: keeps its rectangle: " + why);
+      s.doc += " Not trimmed (fallback to the rectangle): " + why + ".";
+    } else {
+      s.doc += " Trimmed by the target.";
+    }
+  }
+
+  // The patch at 90°: trimmed slab or the rectangle.
+  NodeP slab90(const csg::PatchSolid& s) {
+    if (trimmed_.count(s.module) && trimmed_.at(s.module)) return csg::call("trimmed_" + short_name(s.ref));
+    return csg::to_folded(s.ref.kind, s.pivot, csg::slab_node(s.slab));
+  }
+
+  // Spatial segmentation (paper Eq. 3–4, prototype order and blocks), in the 90° frame.
+  void segment() {
+    const double U = d_.base.width, H = d_.base.height, D = d_.base.depth;
+    std::vector<const ComponentGeometry*> cs;
+    for (const auto& c : k_.components())
+      if (c.id != 0) cs.push_back(&c);
+    // V pass: vertical planes front to back (most negative y first); H pass: top to bottom.
+    auto vorder = cs, horder = cs;
+    std::stable_sort(vorder.begin(), vorder.end(), [](auto a, auto b) { return a->vfold.origin.y < b->vfold.origin.y; });
+    std::stable_sort(horder.begin(), horder.end(), [](auto a, auto b) { return a->hfold.origin.z > b->hfold.origin.z; });
+    (void)U;
+    std::vector<NodeP> blocks;
+    for (const ComponentGeometry* c : vorder) {
+      const double zv = c->vfold.origin.z, zc = c->hfold.origin.z, yv = c->vfold.origin.y;
+      const csg::Box region{c->x0, c->x1, -D - 1, yv + kEps, Expr(zv) + g_f, Expr(zc) - g_f * 0.5};
+      add_relief({c->id, PatchKind::vertical}, region, blocks, "sweep of the vertical patch toward the front");
+      blocks.push_back(csg::box_node({Expr(c->x0) - g, Expr(c->x1) + g, -D - 1, kEps, -kEps, zc},
+                                     "block of component " + std::to_string(c->id) + ": under its convex fold"));
+    }
+    blocks.clear();
+    for (const ComponentGeometry* c : horder) {
+      const double zh = c->hfold.origin.z, yh = c->hfold.origin.y, zv = c->vfold.origin.z, yv = c->vfold.origin.y;
+      const csg::Box region{c->x0, c->x1, Expr(yh - c->b) + g_f * 0.5, Expr(yh) - g_f, zh - kEps, H + 1};
+      add_relief({c->id, PatchKind::horizontal}, region, blocks, "sweep of the horizontal patch upward");
+      blocks.push_back(csg::box_node({Expr(c->x0) - g, Expr(c->x1) + g, -D - 1, kEps, zv, H + 1},
+                                     "block of component " + std::to_string(c->id) + ": above its vertical fold"));
+      blocks.push_back(csg::box_node({Expr(c->x0) - g, Expr(c->x1) + g, yv, kEps, -kEps, H + 1},
+                                     "block of component " + std::to_string(c->id) + ": behind its vertical patch"));
+    }
+  }
+
+  void add_relief(PatchRef r, const csg::Box& region, const std::vector<NodeP>& blocks, const std::string& what) {
+    const PrintParams& p = d_.print;
+    if (region.z1.eval(p) <= region.z0.eval(p) || region.y1.eval(p) <= region.y0.eval(p)) return;
+    std::vector<NodeP> parts{csg::box_node(region, what)};
+    parts.insert(parts.end(), blocks.begin(), blocks.end());
+    const NodeP reg = parts.size() == 1 ? parts[0] : csg::subtract(parts);
+    const std::string name = "relief_" + short_name(r);
+    prog_.modules.push_back({name, "Relief of " + ref_name(r) + ": its sweep region minus the blocks of the components before it, within the target.",
+                             csg::intersect({reg, csg::target_node()})});
+    if (eng_.eval(csg::call(name)).empty()) {
+      prog_.modules.pop_back();
+      return;
+    }
+    relief_["patch_" + short_name(r)] = csg::call(name);
+  }
+
+  // Flat solids whose outline component `id` cuts out of its ancestors (empty: both patches
+  // are rectangles, so the footprint is cut).
+  const std::vector<NodeP>& outline_of(int id) {
+    if (auto it = outline_.find(id); it != outline_.end()) return it->second;
+    std::vector<NodeP> parts;
+    bool any_trim = false;
+    for (const auto& s : prog_.patches) {
+      if (s.ref.component != id) continue;
+      const bool t = trimmed_.count(s.module) && trimmed_.at(s.module);
+      any_trim |= t;
+      parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call("trimmed_" + short_name(s.ref))) : csg::slab_node(s.slab));
+    }
+    if (!any_trim) parts.clear();
+    if (!parts.empty()) {
+      // Holes of the outline are filled: ancestor material inside a ring would float.
+      Solid u;
+      for (const auto& n : parts) u = eng_.unite(u, eng_.eval(n));
+      fill_[id] = eng_.projection_holes(u);
+    }
+    return outline_[id] = parts;
+  }
+
+  void assemble(csg::PatchSolid& s) {
+    const Rect fr = k_.flat_rect(s.ref);
+    const double margin = d_.print.g + 1.0;
+    std::vector<NodeP> parts;
+    const bool trimmed = trimmed_.count(s.module) && trimmed_.at(s.module);
+    const auto rel = relief_.find(s.module);
+    if (!trimmed && rel == relief_.end()) {
+      parts.push_back(csg::slab_node(s.slab));
+    } else {
+      std::vector<NodeP> at90{slab90(s)};
+      if (rel != relief_.end()) at90.push_back(rel->second);
+      parts.push_back(csg::to_flat(s.ref.kind, s.pivot, at90.size() == 1 ? at90[0] : csg::unite(at90)));
+      s.planar = false;
+    }
+    for (const auto& c : s.cuts) parts.push_back(csg::cut_node(c, target_ ? top_ : 1.0));
+    // Cut-outs of descendants overlapping this patch in the flat state.
     std::vector<Rect> made;
-    for (const auto& dg : k.components()) {
-      if (dg.id == 0 || !k.is_ancestor(r.component, dg.id)) continue;
-      const Rect f = k.footprint(dg.id);
+    for (const auto& dg : k_.components()) {
+      if (dg.id == 0 || !k_.is_ancestor(s.ref.component, dg.id)) continue;
+      const Rect f = k_.footprint(dg.id);
       const double ylo = std::max(f.y0, fr.y0), yhi = std::min(f.y1, fr.y1);
       if (yhi - ylo <= 1e-9 || f.x1 + margin <= fr.x0 || f.x0 - margin >= fr.x1) continue;
+      const csg::Cut band{Expr(f.x0) - g, Expr(f.x1) + g, f.y0, f.y1, ""};
+      const auto& outline = target_ ? outline_of(dg.id) : std::vector<NodeP>{};
+      if (!outline.empty()) {
+        parts.push_back(csg::outline_cut(band, outline, top_,
+                                         "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
+                                             (fill_[dg.id].empty() ? "" : ", holes filled"),
+                                         fill_[dg.id]));
+        s.planar = false;
+        continue;
+      }
       if (std::any_of(made.begin(), made.end(), [&](const Rect& m) { return contains(m, f); })) continue;
       made.push_back(f);
-      s.cuts.push_back({Expr(f.x0) - g, Expr(f.x1) + g, f.y0, f.y1,
-                        "cut-out of component " + std::to_string(dg.id) + " (footprint widened by g in x)"});
+      csg::Cut c = band;
+      c.why = "cut-out of component " + std::to_string(dg.id) + " (footprint widened by g in x)";
+      if (s.planar) s.cuts.push_back(c);
+      parts.push_back(csg::cut_node(c, target_ ? top_ : 1.0));
     }
-    std::vector<csg::NodeP> parts{csg::slab_node(s.slab)};
-    for (const auto& c : s.cuts) parts.push_back(csg::cut_node(c));
     s.body = parts.size() == 1 ? parts[0] : csg::subtract(parts);
-    prog.patches.push_back(std::move(s));
+    if (target_) remove_islands(s);
   }
-  return prog;
+
+  // Pieces that do not reach the patch's concave end are removed (SPEC §4.6).
+  void remove_islands(csg::PatchSolid& s) {
+    const Solid body = eng_.eval(s.body);
+    const auto pieces = body.components();
+    if (pieces.size() <= 1) return;
+    const bool vert = s.ref.kind == PatchKind::vertical;
+    const ComponentGeometry& cg = k_.component(s.ref.component);
+    const double yc = s.ref.component == 0 ? 0.0 : vert ? cg.Y_V : cg.Y_H;
+    const bool up = vert;  // vertical patches (and the wall) extend toward +y from their concave end
+    std::vector<NodeP> parts{s.body};
+    Solid kept;
+    std::vector<Box3> islands;
+    for (const Solid& piece : pieces) {
+      const Box3 b = piece.bbox();
+      const bool hinged = up ? b.min.y <= yc + 1e-3 : b.max.y >= yc - 1e-3;
+      if (hinged) kept = eng_.unite(kept, piece);
+      else islands.push_back(b);
+    }
+    for (const Box3& b : islands) {
+      const Box3 grown{b.min - Vec3(kEps), b.max + Vec3(kEps)};
+      if (!eng_.intersect(kept, eng_.box(grown)).empty()) {
+        note(ref_name(s.ref) + ": an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) +
+             "] is kept: its box overlaps the hinged part");
+        continue;
+      }
+      parts.push_back(csg::box_node({grown.min.x, grown.max.x, grown.min.y, grown.max.y, grown.min.z, grown.max.z},
+                                    "island: not connected to the concave hinge, removed"));
+      note(ref_name(s.ref) + ": removed an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" +
+           fmt_len(b.min.y) + ", " + fmt_len(b.max.y) + "]");
+    }
+    if (parts.size() > 1) s.body = csg::subtract(parts);
+  }
+};
+
+}  // namespace
+
+csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target) {
+  return Builder(d, k, target).run();
 }
 
 }  // namespace popup90

@@ -180,14 +180,40 @@ NodeP call(const std::string& module) {
   n.name = module;
   return make(std::move(n));
 }
-NodeP outline_cut(const Cut& band, std::vector<NodeP> solids, double top, std::string comment) {
+NodeP outline_cut(const Cut& band, std::vector<NodeP> solids, double top, std::string comment,
+                  std::vector<std::vector<std::array<double, 2>>> fill) {
   Node n;
   n.op = Node::Op::outline_cut;
   n.cut = band;
   n.kids = std::move(solids);
   n.top = top;
   n.comment = std::move(comment);
+  n.fill = std::move(fill);
   return make(std::move(n));
+}
+
+// The profile of a slab in its (s, t) frame: s along the patch from the concave end, t depth
+// below the top face. Union of the web layer (whole length plus lips, T_f deep) and the body
+// (between the hinge gaps, T deep, under a 45° bevel at the far end when bevelled).
+std::vector<std::array<double, 2>> slab_profile(const Slab& s, const PrintParams& p) {
+  const double L = std::fabs(s.y_far - s.y_concave), T = p.T, Tf = p.T_f;
+  const double hc = s.hinge_concave.eval(p), hf = s.hinge_far.eval(p);
+  std::vector<std::array<double, 2>> pts{{-s.lip[0], 0}, {L + s.lip[1], 0}, {L + s.lip[1], Tf}};
+  const double s_end = L - hf;  // body from hc to s_end
+  auto depth = [&](double q) { return s.bevel ? std::min(T, L - q) : T; };
+  if (s_end <= hc || depth(hc) <= Tf) {  // no body below the web
+    pts.push_back({-s.lip[0], Tf});
+    return pts;
+  }
+  // Walking back from the far end along the body's underside.
+  const double s1 = s.bevel ? std::min(s_end, L - Tf) : s_end;  // last s where the body is deeper than the web
+  pts.push_back({s1, Tf});
+  if (depth(s1) > Tf) pts.push_back({s1, depth(s1)});
+  if (s.bevel && L - T > hc && L - T < s1) pts.push_back({L - T, T});
+  pts.push_back({hc, depth(hc)});
+  pts.push_back({hc, Tf});
+  pts.push_back({-s.lip[0], Tf});
+  return pts;
 }
 
 }  // namespace popup90::csg

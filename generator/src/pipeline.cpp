@@ -1,13 +1,17 @@
 #include "popup90/pipeline.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
+#include <unistd.h>
+
 #include "popup90/builder.hpp"
 #include "popup90/error.hpp"
 #include "popup90/files.hpp"
+#include "popup90/native_engine.hpp"
 #include "popup90/openscad_runner.hpp"
 #include "popup90/scad_emitter.hpp"
 
@@ -42,15 +46,14 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   }
   if (d.print.T_f >= d.print.T)
     throw Error("T_f = " + fmt_len(d.print.T_f) + " must be less than T = " + fmt_len(d.print.T));
-  if (d.target)
-    throw Error(design_path + ": target: designs with a target mesh are not supported yet (planar pop-ups only)");
   Kinematics k(d);
-  Prepared p{d, k, check_constraints(d, k), {}, 0};
+  Prepared p{d, k, std::nullopt, {}, check_constraints(d, k), {}, 0};
+  if (d.target) p.target = load_target(d, &p.target_info);
   double m = std::numeric_limits<double>::infinity();
   for (const auto& g : k.components())
     if (g.id != 0) m = std::min({m, g.a, g.b, g.attached.w - g.b, g.attached.v - g.a});
   p.min_length = std::isfinite(m) ? std::floor(m * 1000) / 1000 : std::min(d.base.height, d.base.depth);
-  p.program = build_planar(p.design, p.kin);
+  p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr);
   return p;
 }
 
@@ -84,6 +87,7 @@ std::string generate(const Prepared& p, const GenerateOptions& o) {
   so.source = fs::path(p.design.source_path).filename().string();
   so.summary = summary_of(p.design);
   so.min_length = p.min_length;
+  so.has_target = p.target.has_value();
   const std::string scad = (fs::path(o.out_dir) / (p.design.name + ".scad")).string();
   const std::string text = emit_scad(p.program, so);
   if (!o.standalone) {
@@ -94,20 +98,57 @@ std::string generate(const Prepared& p, const GenerateOptions& o) {
     else
       throw Error(lib + ": exists and is not popup90's library; not overwriting it (use --force)");
   }
+  if (p.target) write_stl_binary((fs::path(o.out_dir) / p.program.target_file).string(), *p.target);
   write_generated(scad, text, o.force);
   return scad;
 }
 
-RenderResult render(const Prepared& p, const RenderOptions& o) {
-  if (o.part != "print" && o.part != "folded") throw Error("--part must be print or folded, got " + o.part);
+namespace {
+
+// Print solids must be one closed manifold on the bed; written only then.
+void validate_and_write(const RenderOptions& o, const Mesh& mesh, RenderResult& r) {
+  r.report = analyze(mesh);
+  if (mesh.triangles.empty()) throw Error(o.stl_path + ": the " + r.engine + " engine produced an empty mesh");
+  if (o.part == "print") {
+    if (!r.report.closed_manifold()) throw Error(o.stl_path + ": the print solid is not a closed manifold: " + r.report.summary());
+    if (r.report.components != 1)
+      throw Error(o.stl_path + ": the print solid falls apart into " + std::to_string(r.report.components) + " pieces");
+    if (std::fabs(r.report.bbox.min.z) > 1e-4)
+      throw Error(o.stl_path + ": the print solid does not sit on the bed (z min = " + fmt_len(r.report.bbox.min.z) + ")");
+  }
+  write_stl_binary(o.stl_path, mesh);
+}
+
+void render_native(const Prepared& p, const RenderOptions& o, RenderResult& r) {
+  if (o.part != "print") throw Error("the native engine renders the print part only (use --engine openscad for --part folded)");
+  std::map<std::string, double> overrides;
+  for (const auto& d : o.defines) parse_define(d, overrides);
+  PrintParams params = p.design.print;
+  for (const auto& [k, v] : overrides) {
+    if (k == "T") params.T = v;
+    else if (k == "T_f") params.T_f = v;
+    else if (k == "g") params.g = v;
+    else if (k == "g_f") params.g_f = v;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  NativeEngine eng(p.program, params, p.target ? &*p.target : nullptr);
+  const bool tty = o.progress && isatty(2);
+  const Mesh mesh = eng.print([&](size_t done, size_t total) {
+    if (tty)
+      std::fprintf(stderr, "\r\033[K  native: patch %zu of %zu, %.1f s", done, total,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  });
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  validate_and_write(o, mesh, r);
+}
+
+void render_openscad(const Prepared& p, const RenderOptions& o, RenderResult& r) {
+  (void)p;
   const fs::path stl(o.stl_path);
-  if (stl.extension() != ".stl") throw Error(o.stl_path + ": the output must be an .stl file");
   const std::string dir = stl.parent_path().empty() ? "." : stl.parent_path().string();
   const Openscad os = find_openscad(o.openscad);
-  RenderResult r;
-  r.openscad_version = os.version;
-  r.scad_path = generate(p, {dir, o.standalone, o.force});
-
+  r.engine = "openscad " + os.version + (os.manifold ? " (Manifold)" : " (CGAL)");
   const std::string tmp = (fs::path(dir) / ("." + stl.stem().string() + ".openscad.stl")).string();
   std::vector<std::string> args{"-o", tmp, "--export-format", "binstl", "-D", "part=\"" + o.part + "\""};
   char th[64];
@@ -115,11 +156,9 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
   args.insert(args.end(), {"-D", th});
   for (const auto& d : o.defines) args.insert(args.end(), {"-D", d});
   args.push_back(r.scad_path);
-  if (o.progress)
-    std::fprintf(stderr, "popup90: rendering %s (%s) with openscad %s (%s backend)\n", r.scad_path.c_str(),
-                 o.part.c_str(), os.version.c_str(), os.manifold ? "Manifold" : "CGAL");
+  if (o.progress) std::fprintf(stderr, "popup90: rendering %s (%s) with %s\n", r.scad_path.c_str(), o.part.c_str(), r.engine.c_str());
   const OpenscadRun run = run_openscad(os, args, o.progress);
-  r.openscad_seconds = run.seconds;
+  r.seconds = run.seconds;
   auto fail = [&](const std::string& why) {
     std::remove(tmp.c_str());
     throw Error(why);
@@ -138,16 +177,22 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
     fail(std::string("openscad wrote an unreadable STL: ") + e.what());
   }
   std::remove(tmp.c_str());
-  r.report = analyze(mesh);
-  if (mesh.triangles.empty()) fail("openscad produced an empty mesh for " + r.scad_path);
-  if (o.part == "print") {
-    if (!r.report.closed_manifold()) fail(o.stl_path + ": the print solid is not a closed manifold: " + r.report.summary());
-    if (r.report.components != 1)
-      fail(o.stl_path + ": the print solid falls apart into " + std::to_string(r.report.components) + " pieces");
-    if (std::fabs(r.report.bbox.min.z) > 1e-4)
-      fail(o.stl_path + ": the print solid does not sit on the bed (z min = " + fmt_len(r.report.bbox.min.z) + ")");
-  }
-  write_stl_binary(o.stl_path, mesh);
+  validate_and_write(o, mesh, r);
+}
+
+}  // namespace
+
+RenderResult render(const Prepared& p, const RenderOptions& o) {
+  if (o.part != "print" && o.part != "folded") throw Error("--part must be print or folded, got " + o.part);
+  if (o.engine != "openscad" && o.engine != "native") throw Error("--engine must be openscad or native, got " + o.engine);
+  const fs::path stl(o.stl_path);
+  if (stl.extension() != ".stl") throw Error(o.stl_path + ": the output must be an .stl file");
+  const std::string dir = stl.parent_path().empty() ? "." : stl.parent_path().string();
+  RenderResult r;
+  r.engine = o.engine;
+  r.scad_path = generate(p, {dir, o.standalone, o.force});
+  if (o.engine == "native") render_native(p, o, r);
+  else render_openscad(p, o, r);
   return r;
 }
 

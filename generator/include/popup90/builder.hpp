@@ -1,11 +1,15 @@
-// Paper §5 for planar pop-ups: slabs, bevels, hinge webs and cut-outs as a CSG program.
+// Paper §5: slabs, bevels, hinge webs, outline trimming, cut-outs, spatial segmentation and
+// relief, as one CSG program. Decisions OpenSCAD cannot take (fallbacks, islands, hole fills)
+// are taken here by evaluating sub-trees with the native engine, and written as comments.
 #pragma once
 #include "popup90/csg.hpp"
+#include "popup90/mesh.hpp"
 
 namespace popup90 {
 
-// Builds one PatchSolid per patch (base wall and floor first, then V and H of each component in
-// design order). The design is assumed to pass check_constraints().
-csg::Program build_planar(const Design& d, const Kinematics& k);
+// One PatchSolid per patch (base wall and floor first, then V and H of each component in
+// design order). `target`: the placed target mesh, or null for a planar pop-up. The design is
+// assumed to pass check_constraints().
+csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target = nullptr);
 
 }  // namespace popup90

@@ -82,6 +82,9 @@ struct Node {
   Vec3 pivot{0, 0, 0};
   std::string name;  // call
   double top = 1;    // cut / outline_cut: upper z of the cut in the flat frame
+  // outline_cut: holes of the outline that are filled (so no ancestor material is left floating
+  // inside a ring-shaped component), decided by the generator.
+  std::vector<std::vector<std::array<double, 2>>> fill;
   std::string comment;
 };
 
@@ -95,7 +98,8 @@ NodeP target_node();
 NodeP to_folded(PatchKind kind, const Vec3& pivot, NodeP child);
 NodeP to_flat(PatchKind kind, const Vec3& pivot, NodeP child);
 NodeP call(const std::string& module);
-NodeP outline_cut(const Cut& band, std::vector<NodeP> solids, double top, std::string comment);
+NodeP outline_cut(const Cut& band, std::vector<NodeP> solids, double top, std::string comment,
+                  std::vector<std::vector<std::array<double, 2>>> fill = {});
 
 // A named module of the generated file.
 struct Module {
@@ -128,6 +132,9 @@ struct Program {
 };
 
 constexpr double kLip = 0.01;  // overlap of hinge webs into their neighbours (mm)
+
+// Profile polygon of a slab in its (s, t) frame (s from the concave end, t depth below the top).
+std::vector<std::array<double, 2>> slab_profile(const Slab& s, const PrintParams& p);
 
 // Volume of the flat solid, integrated exactly from the tree (slab profiles over the patch
 // rectangles minus the union of cuts); independent of any mesh boolean.

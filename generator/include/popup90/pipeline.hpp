@@ -1,6 +1,7 @@
 // The one pipeline: design file -> checked design -> CSG program -> .scad -> openscad -> STL.
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "popup90/design.hpp"
 #include "popup90/kinematics.hpp"
 #include "popup90/mesh.hpp"
+#include "popup90/target_mesh.hpp"
 
 namespace popup90 {
 
@@ -17,6 +19,8 @@ namespace popup90 {
 struct Prepared {
   Design design;
   Kinematics kin;
+  std::optional<Mesh> target;  // placed, cleaned target mesh
+  TargetInfo target_info;
   std::vector<Violation> violations;
   csg::Program program;
   double min_length = 0;  // shortest patch / free length (T must not exceed it)
@@ -33,6 +37,7 @@ std::string generate(const Prepared& p, const GenerateOptions& o);
 
 struct RenderOptions {
   std::string stl_path;
+  std::string engine = "openscad";  // openscad | native
   std::string openscad;  // explicit binary, or "" for PATH
   std::string part = "print";
   double theta = 90;
@@ -42,9 +47,10 @@ struct RenderOptions {
   bool progress = true;
 };
 struct RenderResult {
+  std::string engine;
   std::string scad_path;
   std::string openscad_version;
-  double openscad_seconds = 0;
+  double seconds = 0;  // the engine's time
   MeshReport report;
 };
 // Generates the .scad beside the STL, runs openscad, validates the mesh (print part: closed,

@@ -1,0 +1,355 @@
+// CGAL translation unit #2 (exact kernel): the native evaluation of the CSG tree. Booleans are
+// corefinements of closed meshes with exact constructions, so coplanar faces and touching hinge
+// webs are resolved exactly; coordinates are rounded to double only when a mesh leaves.
+#include "popup90/native_engine.hpp"
+
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/transform.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+#include <polyclipping/clipper.hpp>
+
+#include "popup90/error.hpp"
+
+namespace popup90 {
+
+namespace {
+using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+using P3 = EK::Point_3;
+using ESM = CGAL::Surface_mesh<P3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Poly2 = std::vector<std::array<double, 2>>;
+constexpr double kClip = 1e6;  // Clipper integer units per mm
+}  // namespace
+
+struct Solid::Impl {
+  ESM m;
+};
+
+Solid::Solid() : p_(std::make_shared<Impl>()) {}
+Solid::Solid(std::shared_ptr<const Impl> p) : p_(std::move(p)) {}
+bool Solid::empty() const { return p_->m.number_of_faces() == 0; }
+size_t Solid::triangles() const { return p_->m.number_of_faces(); }
+
+namespace {
+
+Solid wrap(ESM&& m) {
+  auto p = std::make_shared<Solid::Impl>();
+  p->m = std::move(m);
+  return Solid(p);
+}
+
+// Cuts the lazy-exact history so repeated booleans stay fast.
+void exactify(ESM& m) {
+  for (auto v : m.vertices()) m.point(v).exact();  // computing the exact value prunes its DAG
+}
+
+// Extrudes a simple polygon: pts are (u, v) pairs mapped by `to3(u, v, w)`, w in [w0, w1].
+template <class F>
+ESM prism(Poly2 pts, double w0, double w1, F to3) {
+  // Consecutive duplicates (e.g. a web without lip ending where the body ends) would be degenerate.
+  Poly2 clean;
+  for (const auto& q : pts)
+    if (clean.empty() || q != clean.back()) clean.push_back(q);
+  while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
+  pts = std::move(clean);
+  ESM m;
+  const size_t n = pts.size();
+  std::vector<ESM::Vertex_index> lo(n), hi(n);
+  for (size_t i = 0; i < n; ++i) {
+    lo[i] = m.add_vertex(to3(pts[i][0], pts[i][1], w0));
+    hi[i] = m.add_vertex(to3(pts[i][0], pts[i][1], w1));
+  }
+  std::vector<ESM::Vertex_index> cap_lo(lo.rbegin(), lo.rend());
+  m.add_face(cap_lo);
+  m.add_face(hi);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    m.add_face(lo[i], lo[j], hi[j], hi[i]);
+  }
+  PMP::triangulate_faces(m);
+  if (PMP::volume(m) < 0) PMP::reverse_face_orientations(m);
+  return m;
+}
+
+ESM box_mesh(double x0, double x1, double y0, double y1, double z0, double z1) {
+  const Poly2 rect{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  return prism(rect, z0, z1, [](double u, double v, double w) { return P3(u, v, w); });
+}
+
+double signed_area(const Poly2& p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const auto& q = p[i];
+    const auto& r = p[(i + 1) % p.size()];
+    a += q[0] * r[1] - r[0] * q[1];
+  }
+  return a / 2;
+}
+
+ClipperLib::Path to_path(const Poly2& p) {
+  ClipperLib::Path r;
+  for (const auto& q : p) r.emplace_back(std::llround(q[0] * kClip), std::llround(q[1] * kClip));
+  return r;
+}
+Poly2 from_path(const ClipperLib::Path& p) {
+  Poly2 r;
+  for (const auto& q : p) r.push_back({q.X / kClip, q.Y / kClip});
+  return r;
+}
+
+// Projection onto z = 0 of a closed solid: the union of its upward-facing triangles.
+ClipperLib::Paths project(const ESM& m) {
+  ClipperLib::Clipper c;
+  for (auto f : m.faces()) {
+    Poly2 tri;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      const P3& p = m.point(v);
+      tri.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
+    }
+    if (signed_area(tri) <= 0) continue;
+    c.AddPath(to_path(tri), ClipperLib::ptSubject, true);
+  }
+  ClipperLib::Paths out;
+  c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return out;
+}
+
+Box3 bbox_of(const ESM& m) {
+  if (m.number_of_faces() == 0) return {};
+  const CGAL::Bbox_3 b = PMP::bbox(m);
+  return {{b.xmin(), b.ymin(), b.zmin()}, {b.xmax(), b.ymax(), b.zmax()}};
+}
+
+}  // namespace
+
+Mesh Solid::mesh() const {
+  Mesh out;
+  std::unordered_map<uint32_t, uint32_t> idx;
+  const ESM& m = p_->m;
+  for (auto v : m.vertices()) {
+    const P3& p = m.point(v);
+    idx[v.idx()] = static_cast<uint32_t>(out.vertices.size());
+    out.vertices.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())});
+  }
+  for (auto f : m.faces()) {
+    std::array<uint32_t, 3> t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = idx[v.idx()];
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
+Box3 Solid::bbox() const { return bbox_of(p_->m); }
+double Solid::volume() const { return empty() ? 0.0 : CGAL::to_double(PMP::volume(p_->m)); }
+
+std::vector<Solid> Solid::components() const {
+  const ESM& m = p_->m;
+  ESM& mm = const_cast<ESM&>(m);  // a temporary property map, removed again below
+  auto fcc = mm.add_property_map<ESM::Face_index, std::size_t>("f:cc", 0).first;
+  const size_t n = PMP::connected_components(mm, fcc);
+  std::vector<ESM> parts(n);
+  std::vector<std::unordered_map<uint32_t, ESM::Vertex_index>> maps(n);
+  for (auto f : m.faces()) {
+    const size_t c = fcc[f];
+    std::vector<ESM::Vertex_index> vs;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      auto [it, fresh] = maps[c].emplace(v.idx(), ESM::Vertex_index());
+      if (fresh) it->second = parts[c].add_vertex(m.point(v));
+      vs.push_back(it->second);
+    }
+    parts[c].add_face(vs);
+  }
+  mm.remove_property_map(fcc);
+  std::vector<Solid> out;
+  for (auto& p : parts) out.push_back(wrap(std::move(p)));
+  return out;
+}
+
+struct NativeEngine::State {
+  const csg::Program& prog;
+  PrintParams params;
+  ESM target;
+  bool has_target = false;
+  std::map<std::string, Solid> modules;
+  std::map<const csg::Node*, std::pair<csg::NodeP, Solid>> cache;  // holds the node: its address stays unique
+};
+
+NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target)
+    : st_(new State{prog, params, {}, target != nullptr, {}, {}}) {
+  if (target) {
+    std::vector<ESM::Vertex_index> vs;
+    for (const auto& v : target->vertices) vs.push_back(st_->target.add_vertex(P3(v.x, v.y, v.z)));
+    for (const auto& t : target->triangles) st_->target.add_face(vs[t[0]], vs[t[1]], vs[t[2]]);
+  }
+}
+NativeEngine::~NativeEngine() = default;
+
+namespace {
+enum class Bool { unite, intersect, subtract };
+
+ESM boolean(const ESM& a, const ESM& b, Bool op) {
+  if (op == Bool::unite) {
+    if (a.number_of_faces() == 0) return b;
+    if (b.number_of_faces() == 0) return a;
+  } else if (op == Bool::intersect) {
+    if (a.number_of_faces() == 0 || b.number_of_faces() == 0) return ESM();
+  } else if (a.number_of_faces() == 0 || b.number_of_faces() == 0) {
+    return a;
+  }
+  // Disjoint bounding boxes decide without corefinement.
+  const CGAL::Bbox_3 ba = PMP::bbox(a), bb = PMP::bbox(b);
+  if (!CGAL::do_overlap(ba, bb)) {
+    if (op == Bool::intersect) return ESM();
+    if (op == Bool::subtract) return a;
+  }
+  ESM A = a, B = b, out;
+  bool ok = false;
+  switch (op) {
+    case Bool::unite: ok = PMP::corefine_and_compute_union(A, B, out); break;
+    case Bool::intersect: ok = PMP::corefine_and_compute_intersection(A, B, out); break;
+    case Bool::subtract: ok = PMP::corefine_and_compute_difference(A, B, out); break;
+  }
+  if (!ok) throw Error("native engine: a boolean produced a non-manifold result");
+  exactify(out);
+  return out;
+}
+
+EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_folded) {
+  const Vec3 flat(o.x, o.y + o.z, 0);  // M_180(o)
+  if (kind == PatchKind::horizontal) {
+    const Vec3 d = to_folded ? o - flat : flat - o;
+    return EK::Aff_transformation_3(CGAL::TRANSLATION, EK::Vector_3(d.x, d.y, d.z));
+  }
+  // to_folded: p90 = o + R(p - flat) with R: (y, z) -> (-z, y); to_flat: p = flat + R^-1 (p90 - o).
+  const Vec3 from = to_folded ? flat : o, to = to_folded ? o : flat;
+  const double s = to_folded ? 1 : -1;  // sin of the rotation (cos = 0)
+  // q = R (p - from) + to, R = [[1,0,0],[0,0,-s],[0,s,0]]
+  const double ty = to.y - (0 * from.y - s * from.z), tz = to.z - (s * from.y + 0 * from.z);
+  return EK::Aff_transformation_3(1, 0, 0, to.x - from.x, 0, 0, -s, ty, 0, s, 0, tz);
+}
+}  // namespace
+
+Solid NativeEngine::unite(const Solid& a, const Solid& b) const { return wrap(boolean(a.impl().m, b.impl().m, Bool::unite)); }
+Solid NativeEngine::intersect(const Solid& a, const Solid& b) const {
+  return wrap(boolean(a.impl().m, b.impl().m, Bool::intersect));
+}
+Solid NativeEngine::subtract(const Solid& a, const Solid& b) const {
+  return wrap(boolean(a.impl().m, b.impl().m, Bool::subtract));
+}
+Solid NativeEngine::box(const Box3& b) const {
+  return wrap(box_mesh(b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z));
+}
+
+std::vector<std::vector<std::array<double, 2>>> NativeEngine::projection_holes(const Solid& s) const {
+  std::vector<Poly2> out;
+  for (const auto& p : project(s.impl().m))
+    if (!ClipperLib::Orientation(p)) out.push_back(from_path(p));
+  return out;
+}
+
+Solid NativeEngine::eval(const csg::NodeP& np) {
+  using Op = csg::Node::Op;
+  const csg::Node& n = *np;
+  if (n.op == Op::call) {
+    auto it = st_->modules.find(n.name);
+    if (it != st_->modules.end()) return it->second;
+    for (const auto& m : st_->prog.modules)
+      if (m.name == n.name) return st_->modules[n.name] = eval(m.body);
+    throw Error("native engine: no module " + n.name);
+  }
+  if (auto it = st_->cache.find(&n); it != st_->cache.end()) return it->second.second;
+  const PrintParams& p = st_->params;
+  ESM r;
+  switch (n.op) {
+    case Op::unite:
+    case Op::intersect:
+    case Op::subtract: {
+      const Bool op = n.op == Op::unite ? Bool::unite : n.op == Op::intersect ? Bool::intersect : Bool::subtract;
+      bool first = true;
+      for (const auto& k : n.kids) {
+        const ESM& m = eval(k).impl().m;
+        r = first ? m : boolean(r, m, op);
+        first = false;
+      }
+      break;
+    }
+    case Op::slab: {
+      const csg::Slab& s = n.slab;
+      const double dir = s.y_far >= s.y_concave ? 1.0 : -1.0;
+      r = prism(csg::slab_profile(s, p), s.x0, s.x1,
+                [&](double u, double v, double w) { return P3(w, s.y_concave + dir * u, -v); });
+      break;
+    }
+    case Op::cut:
+      r = box_mesh(n.cut.x0.eval(p), n.cut.x1.eval(p), n.cut.y0.eval(p), n.cut.y1.eval(p), -p.T - 1, n.top);
+      break;
+    case Op::box:
+      r = box_mesh(n.box.x0.eval(p), n.box.x1.eval(p), n.box.y0.eval(p), n.box.y1.eval(p), n.box.z0.eval(p),
+                   n.box.z1.eval(p));
+      break;
+    case Op::target:
+      if (!st_->has_target) throw Error("native engine: the design has no target");
+      r = st_->target;
+      break;
+    case Op::to_folded:
+    case Op::to_flat:
+      r = eval(n.kids.at(0)).impl().m;
+      PMP::transform(pose_transform(n.kind, n.pivot, n.op == Op::to_folded), r);
+      break;
+    case Op::outline_cut: {
+      // projection ∪ fill, offset by g (miter, as OpenSCAD's offset(delta)), within the band.
+      ClipperLib::Clipper proj;
+      for (const auto& k : n.kids) proj.AddPaths(project(eval(k).impl().m), ClipperLib::ptSubject, true);
+      for (const auto& f : n.fill) proj.AddPath(to_path(f), ClipperLib::ptSubject, true);
+      ClipperLib::Paths outline, grown, kept;
+      proj.Execute(ClipperLib::ctUnion, outline, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
+      off.AddPaths(outline, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+      off.Execute(grown, p.g * kClip);
+      ClipperLib::Clipper band;
+      band.AddPaths(grown, ClipperLib::ptSubject, true);
+      band.AddPath(to_path({{n.cut.x0.eval(p), n.cut.y0.eval(p)}, {n.cut.x1.eval(p), n.cut.y0.eval(p)},
+                            {n.cut.x1.eval(p), n.cut.y1.eval(p)}, {n.cut.x0.eval(p), n.cut.y1.eval(p)}}),
+                   ClipperLib::ptClip, true);
+      band.Execute(ClipperLib::ctIntersection, kept, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      ClipperLib::CleanPolygons(kept, 10);
+      for (const auto& ring : kept) {
+        if (!ClipperLib::Orientation(ring) || ring.size() < 3) continue;  // holes are filled
+        const ESM pr = prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
+        r = boolean(r, pr, Bool::unite);
+      }
+      break;
+    }
+    case Op::call: break;  // handled above
+  }
+  const Solid out = wrap(std::move(r));
+  st_->cache[&n] = {np, out};
+  return out;
+}
+
+Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog.patches.at(i).body); }
+
+Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
+  const size_t n = st_->prog.patches.size();
+  ESM all;
+  for (size_t i = 0; i < n; ++i) {
+    if (progress) progress(i, n);
+    all = boolean(all, eval_patch(i).impl().m, Bool::unite);
+  }
+  if (progress) progress(n, n);
+  PMP::transform(EK::Aff_transformation_3(CGAL::TRANSLATION, EK::Vector_3(0, 0, st_->params.T)), all);
+  return wrap(std::move(all)).mesh();
+}
+
+}  // namespace popup90

@@ -1,0 +1,110 @@
+// CGAL translation unit #1 (inexact kernel): mesh files in, checks, safe repairs.
+#include "popup90/target_mesh.hpp"
+
+#include <filesystem>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+
+#include "popup90/error.hpp"
+
+namespace popup90 {
+
+namespace {
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using SM = CGAL::Surface_mesh<K::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+namespace fs = std::filesystem;
+}  // namespace
+
+Mesh load_target(const Design& d, TargetInfo* info) {
+  if (!d.target) throw Error("internal: load_target on a design without target");
+  const Target& t = *d.target;
+  fs::path p(t.file);
+  if (p.is_relative()) p = fs::path(d.source_path).parent_path() / p;
+  const std::string path = p.lexically_normal().string();
+  const std::string where = d.source_path + ": target.file: " + path;
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) throw Error(where + ": no such file");
+  const std::string ext = p.extension().string();
+  if (ext != ".stl" && ext != ".STL" && ext != ".off" && ext != ".OFF" && ext != ".obj" && ext != ".OBJ" &&
+      ext != ".ply" && ext != ".PLY")
+    throw Error(where + ": unsupported format \"" + ext + "\" (STL, OFF, OBJ or PLY)");
+  if (fs::file_size(p, ec) == 0) throw Error(where + ": the file is empty");
+
+  TargetInfo local;
+  TargetInfo& inf = info ? *info : local;
+  inf = TargetInfo{};
+  inf.path = path;
+  SM sm;
+  // read_polygon_mesh repairs and orients polygon soups where it can (duplicate vertices, ...).
+  bool ok = false;
+  try {
+    ok = PMP::IO::read_polygon_mesh(path, sm, CGAL::parameters::verbose(false));
+  } catch (const std::exception& e) {
+    throw Error(where + ": cannot read the mesh: " + e.what());
+  }
+  if (!ok) throw Error(where + ": cannot read the mesh (malformed file or not a polygon mesh)");
+  if (sm.number_of_faces() == 0) throw Error(where + ": the mesh has no faces");
+  for (auto v : sm.vertices()) {
+    const auto& q = sm.point(v);
+    if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z()))
+      throw Error(where + ": the mesh has a non-finite vertex coordinate");
+  }
+  if (!CGAL::is_triangle_mesh(sm)) {
+    PMP::triangulate_faces(sm);
+    inf.repairs.push_back("triangulated polygonal faces");
+  }
+  if (!CGAL::is_closed(sm)) {
+    PMP::stitch_borders(sm);
+    if (CGAL::is_closed(sm)) inf.repairs.push_back("stitched duplicated border edges");
+  }
+  size_t boundary = 0;
+  for (auto h : sm.halfedges())
+    if (sm.is_border(h)) boundary++;
+  if (boundary > 0)
+    throw Error(where + ": the mesh is not closed: " + std::to_string(boundary) +
+                " boundary edges (holes must be filled before it can bound a volume)");
+  std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
+  PMP::self_intersections(sm.faces(), sm, std::back_inserter(pairs));
+  if (!pairs.empty())
+    throw Error(where + ": the mesh intersects itself: " + std::to_string(pairs.size()) +
+                " pairs of faces cross (repair it, e.g. with a mesh-repair tool, before using it as a target)");
+  if (!PMP::is_outward_oriented(sm)) {
+    PMP::reverse_face_orientations(sm);
+    inf.repairs.push_back("reversed the face orientation (it was inside out)");
+  }
+
+  // Place: scale, up axis (y up: (x, y, z) -> (x, -z, y), as the prototype's frame), translate.
+  Mesh m;
+  std::vector<uint32_t> idx(sm.number_of_vertices() + sm.number_of_removed_vertices(), 0);
+  for (auto v : sm.vertices()) {
+    const auto& q = sm.point(v);
+    Vec3 r(q.x() * t.scale, q.y() * t.scale, q.z() * t.scale);
+    if (t.up == 'y') r = Vec3(r.x, -r.z, r.y);
+    r += Vec3(t.translate[0], t.translate[1], t.translate[2]);
+    idx[v.idx()] = static_cast<uint32_t>(m.vertices.size());
+    m.vertices.push_back(r);
+  }
+  for (auto f : sm.faces()) {
+    std::array<uint32_t, 3> tri{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) tri[k++] = idx[v.idx()];
+    m.triangles.push_back(tri);
+  }
+  const MeshReport r = analyze(m);
+  inf.triangles = m.triangles.size();
+  inf.bbox = r.bbox;
+  inf.volume = r.volume;
+  if (!(r.volume > 0)) throw Error(where + ": the mesh encloses no volume");
+  return m;
+}
+
+}  // namespace popup90
