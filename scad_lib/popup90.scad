@@ -164,12 +164,17 @@ module p90_box(x, y, z) {
 //   x = [x0, x1] band along the folds (the component's width widened by g).
 //   y = [y0, y1] band across the folds (the component's flat footprint).
 //   top = upper end of the cut. Default: 1
+//   fill = polygons added to the grown outline: its holes, so no material of the ancestor is
+//          left floating inside a ring. Default: []
 //   g = the gap. Default: $g
 //   T = patch thickness. Default: $T
-module p90_outline_cut(x, y, top=1, g=$g, T=$T) {
+module p90_outline_cut(x, y, top=1, fill=[], g=$g, T=$T) {
   translate([0, 0, -T - 1]) linear_extrude(height = T + 1 + top)
     intersection() {
-      offset(delta = g) projection() children();
+      union() {
+        offset(delta = g) projection() children();
+        for (p = fill) polygon(p);
+      }
       translate([x[0], y[0]]) square([x[1] - x[0], y[1] - y[0]]);
     }
 }

@@ -27,7 +27,8 @@ namespace {
 using csg::Expr;
 using csg::NodeP;
 constexpr double kOverhangTol = 0.01;  // overhangs below this (interactive-drag residue) hang over a gap anyway
-constexpr double kEps = csg::kLip;     // overlaps that keep unions manifold
+constexpr double kEps = csg::kLip;     // overlaps that keep unions manifold (corefinement does not fuse touching faces)
+constexpr double kBlock = 2 * kEps;    // block margins: different from kEps so no two faces coincide
 
 std::string ref_name(PatchRef r) {
   if (r.component == 0) return r.kind == PatchKind::vertical ? "the base wall" : "the base floor";
@@ -135,9 +136,24 @@ class Builder {
     const ComponentGeometry& cg = k_.component(s.ref.component);
     const bool vert = s.ref.kind == PatchKind::vertical;
     const std::string name = "trimmed_" + short_name(s.ref);
-    NodeP body = csg::intersect({csg::to_folded(s.ref.kind, s.pivot, csg::slab_node(s.slab)), csg::target_node()});
-    prog_.modules.push_back({name, "Outline trimming of " + ref_name(s.ref) + ": its slab at 90° intersected with the target.", body});
-    const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, csg::call(name)));
+    // The slab is trimmed without its lips (at 90° a lip lies elsewhere in the target than the
+    // neighbour it overlaps when flat). The hinge webs keep the patch's full width and get the
+    // lips instead: trimmed independently, two patches would meet along slivers of the target.
+    csg::Slab bare = s.slab;
+    bare.lip = {0, 0};
+    const NodeP cut = csg::intersect({csg::to_folded(s.ref.kind, s.pivot, csg::slab_node(bare)), csg::target_node()});
+    const double dir = vert ? 1 : -1, yc = vert ? cg.Y_V : cg.Y_H;
+    const Expr Tf0 = Expr::of(csg::T_f, -1.0);
+    auto web = [&](Expr ya, Expr yb, const char* what) {
+      return csg::box_node({cg.x0, cg.x1, dir > 0 ? ya : yb, dir > 0 ? yb : ya, Tf0, 0.0}, what);
+    };
+    const NodeP webs = csg::to_folded(
+        s.ref.kind, s.pivot,
+        csg::unite({web(yc - kEps * dir, Expr(yc) + (g_f + kEps) * dir, "concave hinge web, full width"),
+                    web(Expr(cg.Y_C) - (g_f * 0.5 + kEps) * dir, cg.Y_C + kEps * dir, "convex hinge web, full width")}));
+    prog_.modules.push_back({name, "Outline trimming of " + ref_name(s.ref) + ": its slab at 90° intersected with the target; hinge webs kept whole.",
+                             csg::unite({cut, webs})});
+    const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, cut));
     const PrintParams& p = d_.print;
     std::string why;
     if (flat.empty()) {
@@ -146,7 +162,6 @@ class Builder {
       why = "trimming splits it into " + std::to_string(n) + " pieces";
     } else {
       // Hinge zones: the web layer next to the concave fold and at the convex fold.
-      const double dir = vert ? 1 : -1, yc = vert ? cg.Y_V : cg.Y_H;
       const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
       const ComponentGeometry& sg = k_.component(sup.component);
       auto zone = [&](double ya, double yb) {
@@ -194,7 +209,7 @@ class Builder {
       const double zv = c->vfold.origin.z, zc = c->hfold.origin.z, yv = c->vfold.origin.y;
       const csg::Box region{c->x0, c->x1, -D - 1, yv + kEps, Expr(zv) + g_f, Expr(zc) - g_f * 0.5};
       add_relief({c->id, PatchKind::vertical}, region, blocks, "sweep of the vertical patch toward the front");
-      blocks.push_back(csg::box_node({Expr(c->x0) - g, Expr(c->x1) + g, -D - 1, kEps, -kEps, zc},
+      blocks.push_back(csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, -D - 1, kEps, -kEps, zc + kBlock},
                                      "block of component " + std::to_string(c->id) + ": under its convex fold"));
     }
     blocks.clear();
@@ -202,9 +217,12 @@ class Builder {
       const double zh = c->hfold.origin.z, yh = c->hfold.origin.y, zv = c->vfold.origin.z, yv = c->vfold.origin.y;
       const csg::Box region{c->x0, c->x1, Expr(yh - c->b) + g_f * 0.5, Expr(yh) - g_f, zh - kEps, H + 1};
       add_relief({c->id, PatchKind::horizontal}, region, blocks, "sweep of the horizontal patch upward");
-      blocks.push_back(csg::box_node({Expr(c->x0) - g, Expr(c->x1) + g, -D - 1, kEps, zv, H + 1},
+      // Blocks reach kBlock past their nominal faces, so a patch's relief (which starts kEps inside
+      // its slab) leaves no sliver under a component standing on it, and no relief face lies in
+      // the plane of a cut-out's band.
+      blocks.push_back(csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, -D - 1, kEps, zv - kBlock, H + 1},
                                      "block of component " + std::to_string(c->id) + ": above its vertical fold"));
-      blocks.push_back(csg::box_node({Expr(c->x0) - g, Expr(c->x1) + g, yv, kEps, -kEps, H + 1},
+      blocks.push_back(csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, yv - kBlock, kEps, -kEps, H + 1},
                                      "block of component " + std::to_string(c->id) + ": behind its vertical patch"));
     }
   }
@@ -238,12 +256,6 @@ class Builder {
       parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call("trimmed_" + short_name(s.ref))) : csg::slab_node(s.slab));
     }
     if (!any_trim) parts.clear();
-    if (!parts.empty()) {
-      // Holes of the outline are filled: ancestor material inside a ring would float.
-      Solid u;
-      for (const auto& n : parts) u = eng_.unite(u, eng_.eval(n));
-      fill_[id] = eng_.projection_holes(u);
-    }
     return outline_[id] = parts;
   }
 
@@ -272,9 +284,12 @@ class Builder {
       const csg::Cut band{Expr(f.x0) - g, Expr(f.x1) + g, f.y0, f.y1, ""};
       const auto& outline = target_ ? outline_of(dg.id) : std::vector<NodeP>{};
       if (!outline.empty()) {
+        // Holes of the grown outline are filled: ancestor material inside a ring would float.
+        if (!fill_.count(dg.id)) fill_[dg.id] = eng_.outline_holes(csg::outline_cut(band, outline, top_, ""));
         parts.push_back(csg::outline_cut(band, outline, top_,
                                          "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
-                                             (fill_[dg.id].empty() ? "" : ", holes filled"),
+                                             (fill_[dg.id].empty() ? "" : ", holes filled (decided at g = " +
+                                                                                 fmt_len(d_.print.g) + ")"),
                                          fill_[dg.id]));
         s.planar = false;
         continue;

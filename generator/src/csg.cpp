@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <charconv>
 #include <cstdio>
 
 namespace popup90::csg {
@@ -33,15 +34,13 @@ double Expr::eval(const PrintParams& p) const {
 }
 
 namespace {
-// Canonical number text: at most 6 decimals, no trailing zeros, no "-0".
+// Canonical number text: the shortest that reads back as the same double (so OpenSCAD computes
+// with exactly the numbers the native engine uses), no "-0".
 std::string num(double v) {
+  if (v == 0) return "0";
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  std::string s = buf;
-  while (s.back() == '0') s.pop_back();
-  if (s.back() == '.') s.pop_back();
-  if (s == "-0") s = "0";
-  return s;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 }  // namespace
 

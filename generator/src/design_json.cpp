@@ -30,6 +30,8 @@ const Component* Design::find(int id) const {
   return nullptr;
 }
 
+double quantize(double v) { return std::round(v * kLengthGrid) / kLengthGrid; }
+
 namespace {
 
 constexpr double kMaxLength = 100000.0;  // 100 m: anything larger is a typo, not a pop-up
@@ -196,7 +198,7 @@ Design parse_design(const std::string& text, const std::string& file) {
 
   const Reader b = root.at("base");
   b.expect_object({"width", "height", "depth"}, {"width", "height", "depth"});
-  d.base = {b.at("width").length(), b.at("height").length(), b.at("depth").length()};
+  d.base = {quantize(b.at("width").length()), quantize(b.at("height").length()), quantize(b.at("depth").length())};
 
   if (root.has("target")) {
     const Reader t = root.at("target");
@@ -240,10 +242,10 @@ Design parse_design(const std::string& text, const std::string& file) {
     k.id = static_cast<int>(c.at("id").integer(1));
     k.parent = static_cast<int>(c.at("parent").integer(0));
     k.fold = parse_fold(c.at("fold"));
-    k.x = c.at("x").length(true);
-    k.width = c.at("width").length();
-    k.height = c.at("height").length();
-    k.depth = c.at("depth").length();
+    k.x = quantize(c.at("x").length(true));
+    k.width = quantize(c.at("width").length());
+    k.height = quantize(c.at("height").length());
+    k.depth = quantize(c.at("depth").length());
     if (auto [it, fresh] = where.emplace(k.id, i); !fresh)
       c.at("id").fail("duplicate id " + std::to_string(k.id) + " (also components[" + std::to_string(it->second) + "])");
     if (k.parent == k.id) c.at("parent").fail("component " + std::to_string(k.id) + " is its own parent");
@@ -284,10 +286,10 @@ Design load_design(const std::string& path) {
 }
 
 namespace {
+// Design lengths are on the grid already; other numbers are written as they are.
 std::string num(double v) {
-  double r = std::round(v * 1e6) / 1e6;
-  if (r == 0) r = 0;  // no "-0"
-  return json(r).dump();
+  if (v == 0) v = 0;  // no "-0"
+  return json(v).dump();  // shortest text that reads back as the same number
 }
 std::string vec(const std::array<double, 3>& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
 }  // namespace

@@ -95,6 +95,20 @@ Mesh read_stl(const std::string& path) {
   return m;
 }
 
+Mesh as_stored(const Mesh& m) {
+  Mesh out;
+  Welder w(out);
+  for (const auto& t : m.triangles) {
+    std::array<uint32_t, 3> r{};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& v = m.vertices[t[k]];
+      r[k] = w.add(Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)));
+    }
+    if (r[0] != r[1] && r[1] != r[2] && r[0] != r[2]) out.triangles.push_back(r);
+  }
+  return out;
+}
+
 void write_stl_binary(const std::string& path, const Mesh& m) {
   std::string out(84 + 50 * m.triangles.size(), '\0');
   const char header[] = "popup90 binary STL";
@@ -192,20 +206,21 @@ MeshReport analyze(const Mesh& m) {
   return r;
 }
 
-std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y) {
-  // Hits with the side they cross: faces looking down (-z) enter material, faces looking up
-  // leave it. A ray through an edge or vertex hits several triangles of one face at the same z:
-  // those count once.
-  std::vector<std::pair<double, int>> hits;
-  for (const auto& t : m.triangles) {
-    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
-    const double d = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);  // 2 x signed xy area
-    if (d == 0) continue;  // vertical triangle: the ray grazes it
-    const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / d;
-    const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / d;
-    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-    hits.emplace_back(a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z), d > 0 ? -1 : +1);  // d > 0: normal up: exit
-  }
+namespace {
+// One ray against one triangle: the z of the hit and the side it crosses (+1 enters, -1 leaves).
+bool ray_hit(const Mesh& m, const std::array<uint32_t, 3>& t, double x, double y, double* z, int* side) {
+  const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+  const double d = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);  // 2 x signed xy area
+  if (d == 0) return false;  // vertical triangle: the ray grazes it
+  const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / d;
+  const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / d;
+  if (l1 < 0 || l2 < 0 || l1 + l2 > 1) return false;
+  *z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
+  *side = d > 0 ? -1 : +1;  // d > 0: the face looks up, the ray leaves the solid
+  return true;
+}
+
+std::vector<std::pair<double, double>> intervals_of(std::vector<std::pair<double, int>>& hits) {
   std::sort(hits.begin(), hits.end());
   hits.erase(std::unique(hits.begin(), hits.end(),
                          [](const auto& p, const auto& q) { return p.second == q.second && std::abs(p.first - q.first) < 1e-9; }),
@@ -219,6 +234,81 @@ std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, doub
     if (depth == 0 && s < 0) out.emplace_back(start, z);
   }
   return out;
+}
+
+// Triangles bucketed by the xy cells of a grid, for many vertical rays.
+class ColumnIndex {
+ public:
+  ColumnIndex(const Mesh& m, double x0, double y0, double h, size_t nx, size_t ny)
+      : m_(m), x0_(x0), y0_(y0), h_(h), nx_(nx), ny_(ny), cells_(nx * ny) {
+    for (uint32_t i = 0; i < m.triangles.size(); ++i) {
+      const auto& t = m.triangles[i];
+      double lx = 1e300, hx = -1e300, ly = 1e300, hy = -1e300;
+      for (uint32_t v : t) {
+        lx = std::min(lx, m.vertices[v].x), hx = std::max(hx, m.vertices[v].x);
+        ly = std::min(ly, m.vertices[v].y), hy = std::max(hy, m.vertices[v].y);
+      }
+      const auto clampi = [](double v, size_t n) { return static_cast<size_t>(std::clamp(v, 0.0, double(n - 1))); };
+      for (size_t ix = clampi(std::floor((lx - x0) / h), nx); ix <= clampi(std::floor((hx - x0) / h), nx); ++ix)
+        for (size_t iy = clampi(std::floor((ly - y0) / h), ny); iy <= clampi(std::floor((hy - y0) / h), ny); ++iy)
+          cells_[ix * ny + iy].push_back(i);
+    }
+  }
+  std::vector<std::pair<double, double>> column(size_t ix, size_t iy) const {
+    const double x = x0_ + (ix + 0.5) * h_, y = y0_ + (iy + 0.5) * h_;
+    std::vector<std::pair<double, int>> hits;
+    double z;
+    int side;
+    for (uint32_t i : cells_[ix * ny_ + iy])
+      if (ray_hit(m_, m_.triangles[i], x, y, &z, &side)) hits.emplace_back(z, side);
+    return intervals_of(hits);
+  }
+
+ private:
+  const Mesh& m_;
+  double x0_, y0_, h_;
+  size_t nx_, ny_;
+  std::vector<std::vector<uint32_t>> cells_;
+};
+
+size_t voxels_in(const std::vector<std::pair<double, double>>& iv, double z0, double h, size_t nz, std::vector<char>& col) {
+  std::fill(col.begin(), col.end(), 0);
+  size_t n = 0;
+  for (auto [a, b] : iv) {
+    const long k0 = std::max(0L, static_cast<long>(std::ceil((a - z0) / h - 0.5)));
+    const long k1 = std::min(static_cast<long>(nz) - 1, static_cast<long>(std::floor((b - z0) / h - 0.5)));
+    for (long k = k0; k <= k1; ++k) n += !col[k], col[k] = 1;
+  }
+  return n;
+}
+}  // namespace
+
+VoxelCompare voxel_compare(const Mesh& a, const Mesh& b, double h) {
+  const Box3 ba = analyze(a).bbox, bb = analyze(b).bbox;
+  const Vec3 lo = glm::min(ba.min, bb.min) - Vec3(h), hi = glm::max(ba.max, bb.max) + Vec3(h);
+  const size_t nx = static_cast<size_t>((hi.x - lo.x) / h) + 1, ny = static_cast<size_t>((hi.y - lo.y) / h) + 1;
+  const size_t nz = static_cast<size_t>((hi.z - lo.z) / h) + 1;
+  const ColumnIndex ia(a, lo.x, lo.y, h, nx, ny), ib(b, lo.x, lo.y, h, nx, ny);
+  VoxelCompare r;
+  std::vector<char> ca(nz), cb(nz);
+  for (size_t ix = 0; ix < nx; ++ix)
+    for (size_t iy = 0; iy < ny; ++iy) {
+      r.a += voxels_in(ia.column(ix, iy), lo.z, h, nz, ca);
+      r.b += voxels_in(ib.column(ix, iy), lo.z, h, nz, cb);
+      for (size_t k = 0; k < nz; ++k) r.both += ca[k] && cb[k];
+    }
+  const size_t uni = r.a + r.b - r.both;
+  r.iou = uni ? double(r.both) / double(uni) : 1.0;
+  return r;
+}
+
+std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y) {
+  std::vector<std::pair<double, int>> hits;
+  double z;
+  int side;
+  for (const auto& t : m.triangles)
+    if (ray_hit(m, t, x, y, &z, &side)) hits.emplace_back(z, side);
+  return intervals_of(hits);
 }
 
 }  // namespace popup90

@@ -13,6 +13,7 @@
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/transform.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
@@ -225,18 +226,20 @@ ESM boolean(const ESM& a, const ESM& b, Bool op) {
   return out;
 }
 
+// Exact pose: flat <-> 90°. All arithmetic on exact numbers, so to_flat(to_folded(p)) == p and
+// the same 90° point reached through two patches lands on the same flat point.
 EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_folded) {
-  const Vec3 flat(o.x, o.y + o.z, 0);  // M_180(o)
-  if (kind == PatchKind::horizontal) {
-    const Vec3 d = to_folded ? o - flat : flat - o;
-    return EK::Aff_transformation_3(CGAL::TRANSLATION, EK::Vector_3(d.x, d.y, d.z));
-  }
-  // to_folded: p90 = o + R(p - flat) with R: (y, z) -> (-z, y); to_flat: p = flat + R^-1 (p90 - o).
-  const Vec3 from = to_folded ? flat : o, to = to_folded ? o : flat;
-  const double s = to_folded ? 1 : -1;  // sin of the rotation (cos = 0)
-  // q = R (p - from) + to, R = [[1,0,0],[0,0,-s],[0,s,0]]
-  const double ty = to.y - (0 * from.y - s * from.z), tz = to.z - (s * from.y + 0 * from.z);
-  return EK::Aff_transformation_3(1, 0, 0, to.x - from.x, 0, 0, -s, ty, 0, s, 0, tz);
+  using FT = EK::FT;
+  const FT ox(o.x), oy(o.y), oz(o.z);
+  const EK::Vector_3 pivot(ox, oy, oz), flat(ox, oy + oz, FT(0));  // M_180(o)
+  if (kind == PatchKind::horizontal)
+    return EK::Aff_transformation_3(CGAL::TRANSLATION, to_folded ? pivot - flat : flat - pivot);
+  // to_folded: p90 = o + R (p - flat), R: (y, z) -> (-z, y); to_flat: p = flat + R^-1 (p90 - o).
+  const int s = to_folded ? 1 : -1;
+  const EK::Aff_transformation_3 R(1, 0, 0, 0, 0, -s, 0, s, 0);
+  const EK::Aff_transformation_3 from(CGAL::TRANSLATION, to_folded ? -flat : -pivot);
+  const EK::Aff_transformation_3 to(CGAL::TRANSLATION, to_folded ? pivot : flat);
+  return to * R * from;
 }
 }  // namespace
 
@@ -251,9 +254,31 @@ Solid NativeEngine::box(const Box3& b) const {
   return wrap(box_mesh(b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z));
 }
 
-std::vector<std::vector<std::array<double, 2>>> NativeEngine::projection_holes(const Solid& s) const {
+// The 2D outline of an outline cut: projection of its solids, offset by g (miter, as OpenSCAD's
+// offset(delta)), with its fill polygons, within the band.
+ClipperLib::Paths NativeEngine::outline_rings(const csg::Node& n) {
+  const PrintParams& p = st_->params;
+  ClipperLib::Clipper proj;
+  for (const auto& k : n.kids) proj.AddPaths(project(eval(k).impl().m), ClipperLib::ptSubject, true);
+  ClipperLib::Paths outline, grown, kept;
+  proj.Execute(ClipperLib::ctUnion, outline, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
+  off.AddPaths(outline, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  off.Execute(grown, p.g * kClip);
+  for (const auto& f : n.fill) grown.push_back(to_path(f));
+  ClipperLib::Clipper band;
+  band.AddPaths(grown, ClipperLib::ptSubject, true);
+  band.AddPath(to_path({{n.cut.x0.eval(p), n.cut.y0.eval(p)}, {n.cut.x1.eval(p), n.cut.y0.eval(p)},
+                        {n.cut.x1.eval(p), n.cut.y1.eval(p)}, {n.cut.x0.eval(p), n.cut.y1.eval(p)}}),
+               ClipperLib::ptClip, true);
+  band.Execute(ClipperLib::ctIntersection, kept, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  ClipperLib::CleanPolygons(kept, 10);
+  return kept;
+}
+
+std::vector<std::vector<std::array<double, 2>>> NativeEngine::outline_holes(const csg::NodeP& n) {
   std::vector<Poly2> out;
-  for (const auto& p : project(s.impl().m))
+  for (const auto& p : outline_rings(*n))
     if (!ClipperLib::Orientation(p)) out.push_back(from_path(p));
   return out;
 }
@@ -308,23 +333,7 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
       PMP::transform(pose_transform(n.kind, n.pivot, n.op == Op::to_folded), r);
       break;
     case Op::outline_cut: {
-      // projection ∪ fill, offset by g (miter, as OpenSCAD's offset(delta)), within the band.
-      ClipperLib::Clipper proj;
-      for (const auto& k : n.kids) proj.AddPaths(project(eval(k).impl().m), ClipperLib::ptSubject, true);
-      for (const auto& f : n.fill) proj.AddPath(to_path(f), ClipperLib::ptSubject, true);
-      ClipperLib::Paths outline, grown, kept;
-      proj.Execute(ClipperLib::ctUnion, outline, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-      ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
-      off.AddPaths(outline, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-      off.Execute(grown, p.g * kClip);
-      ClipperLib::Clipper band;
-      band.AddPaths(grown, ClipperLib::ptSubject, true);
-      band.AddPath(to_path({{n.cut.x0.eval(p), n.cut.y0.eval(p)}, {n.cut.x1.eval(p), n.cut.y0.eval(p)},
-                            {n.cut.x1.eval(p), n.cut.y1.eval(p)}, {n.cut.x0.eval(p), n.cut.y1.eval(p)}}),
-                   ClipperLib::ptClip, true);
-      band.Execute(ClipperLib::ctIntersection, kept, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-      ClipperLib::CleanPolygons(kept, 10);
-      for (const auto& ring : kept) {
+      for (const auto& ring : outline_rings(n)) {
         if (!ClipperLib::Orientation(ring) || ring.size() < 3) continue;  // holes are filled
         const ESM pr = prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
         r = boolean(r, pr, Bool::unite);
@@ -348,6 +357,10 @@ Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
     all = boolean(all, eval_patch(i).impl().m, Bool::unite);
   }
   if (progress) progress(n, n);
+  // Exact results can hold features far below the float precision of an STL (slivers where the
+  // target grazes a slab plane); collapsing needles shorter than 1e-3 mm and flipping caps keeps
+  // the rounded mesh manifold.
+  PMP::experimental::remove_almost_degenerate_faces(all, std::cos(170.0 * CGAL_PI / 180.0), 100, 1e-3);
   PMP::transform(EK::Aff_transformation_3(CGAL::TRANSLATION, EK::Vector_3(0, 0, st_->params.T)), all);
   return wrap(std::move(all)).mesh();
 }

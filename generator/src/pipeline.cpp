@@ -106,7 +106,8 @@ std::string generate(const Prepared& p, const GenerateOptions& o) {
 namespace {
 
 // Print solids must be one closed manifold on the bed; written only then.
-void validate_and_write(const RenderOptions& o, const Mesh& mesh, RenderResult& r) {
+void validate_and_write(const RenderOptions& o, const Mesh& computed, RenderResult& r) {
+  const Mesh mesh = as_stored(computed);
   r.report = analyze(mesh);
   if (mesh.triangles.empty()) throw Error(o.stl_path + ": the " + r.engine + " engine produced an empty mesh");
   if (o.part == "print") {

@@ -31,7 +31,7 @@ Design import_prototype_layout(const std::string& path, const Base& base, double
   if (!in) throw Error(path + ": cannot read the layout file");
   if (!(scale > 0) || !std::isfinite(scale)) throw Error("--scale must be a number > 0");
   Design d;
-  d.base = base;
+  d.base = {quantize(base.width), quantize(base.height), quantize(base.depth)};
   d.source_path = path;
   std::string name = path.substr(path.find_last_of('/') + 1);
   if (auto dot = name.find('.'); dot != std::string::npos) name = name.substr(0, dot);
@@ -91,10 +91,10 @@ Design import_prototype_layout(const std::string& path, const Base& base, double
     check(vy, b, "v rel_org.y != h w");
     check(hy, a, "h rel_org.y != v v");
     if (f.count("h u")) check(u, to_number(f["h u"], where + ": h u"), "v u != h u");
-    c.x = vx * scale;
-    c.width = u * scale;
-    c.height = a * scale;
-    c.depth = b * scale;
+    c.x = quantize(vx * scale);
+    c.width = quantize(u * scale);
+    c.height = quantize(a * scale);
+    c.depth = quantize(b * scale);
     d.components.push_back(c);
   }
   if (d.components.empty()) throw Error(path + ": no components in the layout file");

@@ -69,8 +69,15 @@ void print_node(std::ostringstream& o, const csg::Node& n, int indent) {
       break;
     }
     case Op::outline_cut: {
+      std::string fill;
+      for (const auto& ring : n.fill) {
+        fill += fill.empty() ? "[" : ", ";
+        std::string pts;
+        for (const auto& q : ring) pts += (pts.empty() ? "[" : ", ") + std::string("[") + num(q[0]) + ", " + num(q[1]) + "]";
+        fill += pts + "]";
+      }
       const std::string head = "p90_outline_cut(x=" + pair(n.cut.x0, n.cut.x1) + ", y=" + pair(n.cut.y0, n.cut.y1) +
-                               (n.top != 1 ? ", top=" + num(n.top) : "") + ")";
+                               (n.top != 1 ? ", top=" + num(n.top) : "") + (fill.empty() ? "" : ", fill=" + fill + "]") + ")";
       block(head.c_str());
       break;
     }

@@ -90,6 +90,8 @@ Mesh load_target(const Design& d, TargetInfo* info) {
     Vec3 r(q.x() * t.scale, q.y() * t.scale, q.z() * t.scale);
     if (t.up == 'y') r = Vec3(r.x, -r.z, r.y);
     r += Vec3(t.translate[0], t.translate[1], t.translate[2]);
+    // As written to NAME.target.stl: every engine sees the same target.
+    r = Vec3(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
     idx[v.idx()] = static_cast<uint32_t>(m.vertices.size());
     m.vertices.push_back(r);
   }

@@ -58,6 +58,12 @@ struct Design {
   const Component* find(int id) const;
 };
 
+// Design lengths live on a binary grid of 1/4096 mm (0.24 µm): sums of a few of them are exact
+// in double arithmetic, so fold lines reached through different patches coincide exactly in
+// every engine (no slivers where patches meet).
+constexpr double kLengthGrid = 4096.0;
+double quantize(double v);
+
 // Reads and validates a *.popup.json file; throws popup90::Error naming the file and JSON path.
 Design load_design(const std::string& path);
 Design parse_design(const std::string& json_text, const std::string& source_name);

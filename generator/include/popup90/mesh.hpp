@@ -25,6 +25,10 @@ Mesh read_stl(const std::string& path);
 // Writes binary STL through a temporary file and a rename.
 void write_stl_binary(const std::string& path, const Mesh& m);
 
+// The mesh as an STL stores it: coordinates rounded to float, identical positions merged,
+// triangles that collapse dropped. Outputs are validated in this form.
+Mesh as_stored(const Mesh& m);
+
 struct MeshReport {
   size_t vertices = 0, triangles = 0;
   size_t boundary_edges = 0;      // used by one triangle
@@ -43,7 +47,16 @@ struct MeshReport {
 
 MeshReport analyze(const Mesh& m);
 
-// Material intervals [z0, z1] along the vertical line through (x, y), by ray parity.
+// Material intervals [z0, z1] along the vertical line through (x, y), by the crossing direction
+// of each face (so duplicated faces of a non-manifold mesh count once).
 std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y);
+
+// Voxel comparison at resolution h (voxel centres inside each solid by vertical rays):
+// intersection over union of the two solids, and the voxel counts.
+struct VoxelCompare {
+  double iou = 0;
+  size_t a = 0, b = 0, both = 0;
+};
+VoxelCompare voxel_compare(const Mesh& a, const Mesh& b, double h);
 
 }  // namespace popup90

@@ -10,6 +10,10 @@
 #include "popup90/csg.hpp"
 #include "popup90/mesh.hpp"
 
+namespace ClipperLib {
+struct IntPoint;
+}
+
 namespace popup90 {
 
 // An exact solid (closed, oriented triangle mesh on an exact kernel); cheap to copy.
@@ -45,10 +49,12 @@ class NativeEngine {
   Solid intersect(const Solid& a, const Solid& b) const;
   Solid subtract(const Solid& a, const Solid& b) const;
   Solid box(const Box3& b) const;
-  // Outer rings of the projection of `s` onto z = 0 (x, y), for outline hole filling.
-  std::vector<std::vector<std::array<double, 2>>> projection_holes(const Solid& s) const;
+  // Holes of the 2D outline an outline-cut node cuts (after the offset by g), which the
+  // generator fills so no ancestor material is left floating inside.
+  std::vector<std::vector<std::array<double, 2>>> outline_holes(const csg::NodeP& outline_cut);
 
  private:
+  std::vector<std::vector<ClipperLib::IntPoint>> outline_rings(const csg::Node& n);
   struct State;
   std::unique_ptr<State> st_;
 };
