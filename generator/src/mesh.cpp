@@ -95,6 +95,15 @@ Mesh read_stl(const std::string& path) {
   return m;
 }
 
+namespace {
+// Rounds to float and back. Through a volatile: GCC 12 at -O3 folded a plain
+// static_cast<float> inside glm's dvec3 constructor away.
+double as_float(double x) {
+  volatile float f = static_cast<float>(x);
+  return f;
+}
+}  // namespace
+
 Mesh as_stored(const Mesh& m) {
   Mesh out;
   Welder w(out);
@@ -102,7 +111,7 @@ Mesh as_stored(const Mesh& m) {
     std::array<uint32_t, 3> r{};
     for (int k = 0; k < 3; ++k) {
       const Vec3& v = m.vertices[t[k]];
-      r[k] = w.add(Vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)));
+      r[k] = w.add(Vec3(as_float(v.x), as_float(v.y), as_float(v.z)));
     }
     if (r[0] != r[1] && r[1] != r[2] && r[0] != r[2]) out.triangles.push_back(r);
   }

@@ -278,8 +278,17 @@ ClipperLib::Paths NativeEngine::outline_rings(const csg::Node& n) {
 
 std::vector<std::vector<std::array<double, 2>>> NativeEngine::outline_holes(const csg::NodeP& n) {
   std::vector<Poly2> out;
-  for (const auto& p : outline_rings(*n))
-    if (!ClipperLib::Orientation(p)) out.push_back(from_path(p));
+  for (auto p : outline_rings(*n)) {
+    if (ClipperLib::Orientation(p)) continue;
+    // Grown by 0.02 mm into the ring (which is cut anyway): another engine's offset of the same
+    // outline differs by its rounding, and must not leave a sliver of the hole uncovered.
+    ClipperLib::ReversePath(p);
+    ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
+    off.AddPath(p, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    ClipperLib::Paths grown;
+    off.Execute(grown, 0.02 * kClip);
+    for (const auto& g : grown) out.push_back(from_path(g));
+  }
   return out;
 }
 
@@ -357,12 +366,22 @@ Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
     all = boolean(all, eval_patch(i).impl().m, Bool::unite);
   }
   if (progress) progress(n, n);
-  // Exact results can hold features far below the float precision of an STL (slivers where the
-  // target grazes a slab plane); collapsing needles shorter than 1e-3 mm and flipping caps keeps
-  // the rounded mesh manifold.
-  PMP::experimental::remove_almost_degenerate_faces(all, std::cos(170.0 * CGAL_PI / 180.0), 100, 1e-3);
   PMP::transform(EK::Aff_transformation_3(CGAL::TRANSLATION, EK::Vector_3(0, 0, st_->params.T)), all);
-  return wrap(std::move(all)).mesh();
+  Mesh out = wrap(ESM(all)).mesh();
+  if (analyze(as_stored(out)).closed_manifold()) return out;
+  // Exact results can hold features far below the float precision of an STL (slivers where the
+  // target grazes a slab plane) that rounding pinches. Collapse such needles and flip such caps,
+  // from the gentlest setting up, keeping a result only if it changes the volume by < 0.01%.
+  const double vol = CGAL::to_double(PMP::volume(all));
+  const struct { double cap_deg, needle, length; } steps[] = {{179.99, 1e3, 1e-5}, {179.9, 1e3, 1e-4}, {178, 100, 1e-3}};
+  for (const auto& st : steps) {
+    ESM fixed = all;
+    PMP::experimental::remove_almost_degenerate_faces(fixed, std::cos(st.cap_deg * CGAL_PI / 180.0), st.needle, st.length);
+    if (std::abs(CGAL::to_double(PMP::volume(fixed)) - vol) > 1e-4 * std::abs(vol)) continue;
+    Mesh m = wrap(std::move(fixed)).mesh();
+    if (analyze(as_stored(m)).closed_manifold()) return m;
+  }
+  return out;  // the caller reports what is wrong with it
 }
 
 }  // namespace popup90

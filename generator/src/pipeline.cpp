@@ -117,7 +117,7 @@ void validate_and_write(const RenderOptions& o, const Mesh& computed, RenderResu
     if (std::fabs(r.report.bbox.min.z) > 1e-4)
       throw Error(o.stl_path + ": the print solid does not sit on the bed (z min = " + fmt_len(r.report.bbox.min.z) + ")");
   }
-  write_stl_binary(o.stl_path, mesh);
+  write_stl_binary(o.stl_path, mesh);  // exactly what was validated
 }
 
 void render_native(const Prepared& p, const RenderOptions& o, RenderResult& r) {

@@ -91,7 +91,8 @@ Mesh load_target(const Design& d, TargetInfo* info) {
     if (t.up == 'y') r = Vec3(r.x, -r.z, r.y);
     r += Vec3(t.translate[0], t.translate[1], t.translate[2]);
     // As written to NAME.target.stl: every engine sees the same target.
-    r = Vec3(static_cast<float>(r.x), static_cast<float>(r.y), static_cast<float>(r.z));
+    volatile float fx = static_cast<float>(r.x), fy = static_cast<float>(r.y), fz = static_cast<float>(r.z);
+    r = Vec3(fx, fy, fz);
     idx[v.idx()] = static_cast<uint32_t>(m.vertices.size());
     m.vertices.push_back(r);
   }

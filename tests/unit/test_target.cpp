@@ -1,0 +1,92 @@
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "helpers.hpp"
+#include "popup90/error.hpp"
+#include "popup90/target_mesh.hpp"
+
+using namespace popup90;
+
+namespace {
+
+// A design whose target is `file` (written by the test in the working directory).
+Design with_target(const std::string& file, double scale = 1, char up = 'z', std::array<double, 3> tr = {0, 0, 0}) {
+  Design d = test::make_design({100, 70, 50}, {});
+  d.source_path = "t.popup.json";
+  d.target = Target{file, scale, up, tr};
+  return d;
+}
+
+std::string error_of(const Design& d) {
+  try {
+    load_target(d);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// A tetrahedron, outward, optionally without its last face or inside out.
+std::string tetra(bool drop_face = false, bool inside_out = false, double dx = 0) {
+  std::string s = "OFF\n4 " + std::string(drop_face ? "3" : "4") + " 0\n";
+  for (auto p : {std::array<double, 3>{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}})
+    s += std::to_string(p[0] + dx) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  const int f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (int i = 0; i < (drop_face ? 3 : 4); ++i)
+    s += inside_out ? "3 " + std::to_string(f[i][0]) + " " + std::to_string(f[i][2]) + " " + std::to_string(f[i][1]) + "\n"
+                    : "3 " + std::to_string(f[i][0]) + " " + std::to_string(f[i][1]) + " " + std::to_string(f[i][2]) + "\n";
+  return s;
+}
+
+}  // namespace
+
+TEST_SUITE("target") {
+  TEST_CASE("a closed mesh is read, scaled, turned y-up and moved") {
+    write("tetra.off", tetra());
+    TargetInfo info;
+    const Mesh m = load_target(with_target("tetra.off", 2, 'y', {1, 2, 3}), &info);
+    CHECK(info.triangles == 4);
+    CHECK(info.volume == doctest::Approx(8 * 1000.0 / 6));
+    // (x, y, z) -> (x, -z, y) * 2 + (1, 2, 3): the apex (0, 0, 10) goes to y = -20 + 2.
+    CHECK(info.bbox.min.y == doctest::Approx(-18));
+    CHECK(info.bbox.max.z == doctest::Approx(23));
+    CHECK(info.bbox.max.x == doctest::Approx(21));
+    CHECK(info.repairs.empty());
+    CHECK(m.vertices.size() == 4);
+  }
+
+  TEST_CASE("an inside-out mesh is reoriented and the repair reported") {
+    write("inverted.off", tetra(false, true));
+    TargetInfo info;
+    load_target(with_target("inverted.off"), &info);
+    REQUIRE(info.repairs.size() == 1);
+    CHECK(info.repairs[0].find("inside out") != std::string::npos);
+    CHECK(info.volume > 0);
+  }
+
+  TEST_CASE("bad targets get errors that say what is wrong and how much") {
+    CHECK(error_of(with_target("missing.stl")) == "t.popup.json: target.file: missing.stl: no such file");
+    write("empty.stl", "");
+    CHECK(error_of(with_target("empty.stl")) == "t.popup.json: target.file: empty.stl: the file is empty");
+    write("t.xyz", "1 2 3");
+    CHECK(error_of(with_target("t.xyz")).find("unsupported format \".xyz\"") != std::string::npos);
+    write("open.off", tetra(true));
+    CHECK(error_of(with_target("open.off")).find("not closed: 3 boundary edges") != std::string::npos);
+    // Two interpenetrating tetrahedra in one file.
+    std::string two = "OFF\n8 8 0\n";
+    for (double dx : {0.0, 3.0})
+      for (auto p : {std::array<double, 3>{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}})
+        two += std::to_string(p[0] + dx) + " " + std::to_string(p[1] + dx / 3) + " " + std::to_string(p[2] + dx / 3) + "\n";
+    for (int o : {0, 4})
+      for (auto f : {std::array<int, 3>{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})
+        two += "3 " + std::to_string(f[0] + o) + " " + std::to_string(f[1] + o) + " " + std::to_string(f[2] + o) + "\n";
+    write("crossing.off", two);
+    CHECK(error_of(with_target("crossing.off")).find("intersects itself") != std::string::npos);
+    write("garbage.stl", "solid x\nfacet normal 0 0 0\n outer loop\n vertex 1 2\nendsolid\n");
+    CHECK(!error_of(with_target("garbage.stl")).empty());
+  }
+}
