@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   imp->add_option("--name", name, "design name (default: from the output file)");
   imp->add_option("-o,--output", out, "output *.popup.json")->required();
   imp->add_flag("--force", force, "overwrite an existing design file");
+  std::string target, up = "z";
+  imp->add_option("--target", target, "target mesh of the layout (scaled by --scale like the layout)");
+  imp->add_option("--up", up, "up axis of the target: z or y (the prototype's meshes are y up)")->check(CLI::IsMember({"z", "y"}));
 
   try {
     app.parse(argc, argv);
@@ -131,6 +134,12 @@ int main(int argc, char** argv) {
       std::vector<std::string> warnings;
       Design d = import_prototype_layout(layout, b, scale, &warnings);
       for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+      if (!target.empty()) {
+        // Stored relative to the design file when possible, so the folder can move.
+        std::error_code ec;
+        const fs::path rel = fs::relative(fs::absolute(target), fs::absolute(out).parent_path(), ec);
+        d.target = Target{ec || rel.empty() ? fs::absolute(target).string() : rel.string(), scale, up[0], {0, 0, 0}};
+      }
       if (!name.empty()) d.name = name;
       else {
         std::string stem = fs::path(out).filename().string();

@@ -127,6 +127,50 @@ TEST_CASE("the imported bunny layout renders as a planar pop-up: one closed mani
   test::check_hinges(m, prep, prep.design.print);
 }
 
+TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.stl, one manifold, engines agree") {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::absolute("reference_bunny");
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string design = (out / "bunny.popup.json").string();
+  const test::Cmd imp = test::run(std::string(POPUP90_BIN) + " import-layout " + layout_path() +
+                                  " --base 100,73.483635,44.757919 --scale 10 --up y --target " + shared_dir() +
+                                  "/data/reference/bunny.stl -o " + design);
+  INFO(imp.out);
+  REQUIRE(imp.rc == 0);
+  auto render = [&](const std::string& engine) {
+    const std::string stl = (out / engine / "bunny.stl").string();
+    const test::Cmd r = test::run(std::string(POPUP90_BIN) + " render " + design + " --engine " + engine + " -o " + stl);
+    INFO(r.out);
+    REQUIRE(r.rc == 0);
+    MESSAGE(r.out.substr(r.out.rfind("wrote")));
+    return read_stl(stl);
+  };
+  const Mesh ours = render("native");
+  const MeshReport r = analyze(ours);
+  CHECK(r.closed_manifold());
+  CHECK(r.components == 1);
+  // The prototype's print, Y up with the bed at y = -T: (x, y, z) -> (x, -z, y + T).
+  Mesh proto = read_stl(shared_dir() + "/data/reference/fabricatable_bunny.stl");
+  for (auto& v : proto.vertices) v = Vec3(v.x, -v.z, v.y + 2.0);
+  const MeshReport rp = analyze(proto);
+  MESSAGE("prototype: " << rp.summary());
+  for (int i = 0; i < 3; ++i) {
+    CHECK(std::abs(r.bbox.min[i] - rp.bbox.min[i]) < 0.1);
+    CHECK(std::abs(r.bbox.max[i] - rp.bbox.max[i]) < 0.1);
+  }
+  const VoxelCompare v = voxel_compare(ours, proto, 0.25);
+  MESSAGE("voxel IoU with the prototype at 0.25 mm: " << v.iou << " (ours " << v.a << ", prototype " << v.b << ", both "
+                                                      << v.both << " voxels); volumes " << r.volume << " vs " << rp.volume);
+  CHECK(v.iou >= 0.95);
+  const Mesh os = render("openscad");
+  const VoxelCompare e = voxel_compare(ours, os, 0.25);
+  MESSAGE("voxel IoU native vs openscad: " << e.iou);
+  CHECK(e.iou >= 0.99);
+  CHECK(analyze(os).closed_manifold());
+  CHECK(analyze(os).components == 1);
+}
+
 int main(int argc, char** argv) {
   if (!std::filesystem::exists(layout_path())) {
     std::printf("SKIPPED: the prototype's reference data is not at %s (it lives in ../shared beside the repository and "
