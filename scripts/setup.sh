@@ -9,6 +9,9 @@ pkgs=(
   libpolyclipping-dev libcgal-demo
   openscad xvfb xauth
 )
+# node and npm (for npm's public-domain bunny) from Debian only where the machine has none.
+command -v node >/dev/null || pkgs+=(nodejs)
+command -v npm >/dev/null || pkgs+=(npm)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

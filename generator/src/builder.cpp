@@ -71,6 +71,7 @@ class Builder {
     std::vector<PatchRef> refs{{0, PatchKind::vertical}, {0, PatchKind::horizontal}};
     for (const auto& c : d_.components) refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
     for (const PatchRef& r : refs) prog_.patches.push_back(base_solid(r));
+    prog_.stats.patches = static_cast<int>(refs.size()) - 2;
     if (target_) {
       for (auto& s : prog_.patches)
         if (s.ref.component != 0) trim(s);
@@ -179,6 +180,7 @@ class Builder {
       else if (convex < p.nozzle) why = "its convex hinge would be " + fmt_len(convex) + " mm long (< nozzle)";
     }
     trimmed_[s.module] = why.empty();
+    (why.empty() ? prog_.stats.trimmed : prog_.stats.fallbacks)++;
     if (!why.empty()) {
       note("component " + std::to_string(cg.id) + ", " + to_string(s.ref.kind) + " patch: keeps its rectangle: " + why);
       s.doc += " Not trimmed (fallback to the rectangle): " + why + ".";
@@ -236,10 +238,12 @@ class Builder {
     const std::string name = "relief_" + short_name(r);
     prog_.modules.push_back({name, "Relief of " + ref_name(r) + ": its sweep region minus the blocks of the components before it, within the target.",
                              csg::intersect({reg, csg::target_node()})});
-    if (eng_.eval(csg::call(name)).empty()) {
+    const Solid relief = eng_.eval(csg::call(name));
+    if (relief.empty()) {
       prog_.modules.pop_back();
       return;
     }
+    prog_.stats.relief_volume += relief.volume();
     relief_["patch_" + short_name(r)] = csg::call(name);
   }
 
@@ -332,6 +336,7 @@ class Builder {
       }
       parts.push_back(csg::box_node({grown.min.x, grown.max.x, grown.min.y, grown.max.y, grown.min.z, grown.max.z},
                                     "island: not connected to the concave hinge, removed"));
+      prog_.stats.islands++;
       note(ref_name(s.ref) + ": removed an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" +
            fmt_len(b.min.y) + ", " + fmt_len(b.max.y) + "]");
     }

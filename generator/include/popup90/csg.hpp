@@ -129,6 +129,10 @@ struct Program {
   std::vector<Module> modules;   // helpers the patches call, in dependency order
   std::vector<PatchSolid> patches;
   std::vector<std::string> notes;  // decisions the generator took (fallbacks, islands), for the report
+  struct Stats {
+    int patches = 0, trimmed = 0, fallbacks = 0, islands = 0;
+    double relief_volume = 0;  // mm³, at the design's print parameters
+  } stats;
 };
 
 constexpr double kLip = 0.01;  // overlap of hinge webs into their neighbours (mm)
