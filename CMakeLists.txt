@@ -11,6 +11,9 @@ endif()
 # Where the paper's reference data lives (never committed): ../shared beside the repository.
 set(POPUP90_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "shared/ folder with the prototype's reference data")
 
+# Before CGAL: CGAL's package config declares BUILD_TESTING OFF if nobody did.
+include(CTest)
+
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -20,7 +23,6 @@ pkg_check_modules(polyclipping REQUIRED IMPORTED_TARGET polyclipping)
 
 add_subdirectory(generator)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

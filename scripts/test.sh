@@ -7,4 +7,4 @@ bash scripts/make_targets.sh
 shared=${POPUP90_SHARED:-../shared}
 [ -f "$shared/data/reference/bunny_layout.txt" ] ||
   echo "note: the prototype's reference data is not at $shared/data/reference: reference tests will be SKIPPED"
-ctest --test-dir build -j "$(nproc)" --output-on-failure
+ctest --test-dir build -j "$(nproc)" --output-on-failure --no-tests=error

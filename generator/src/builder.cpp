@@ -76,8 +76,29 @@ class Builder {
       for (auto& s : prog_.patches)
         if (s.ref.component != 0) trim(s);
       segment();
+      // A trimmed patch that its children's cut-outs split (a piece hinged only at the convex
+      // fold) would break the mechanism: it keeps its rectangle instead, as the prototype's
+      // second pass does. A fallback changes outlines, so repeat until nothing changes.
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (auto& s : prog_.patches) {
+          if (s.ref.component == 0 || !trimmed_[s.module]) continue;
+          csg::PatchSolid trial = s;
+          assemble(trial, false);
+          if (const std::string why = split_reason(trial); !why.empty()) {
+            trimmed_[s.module] = false;
+            prog_.stats.trimmed--, prog_.stats.fallbacks++;
+            note("component " + std::to_string(s.ref.component) + ", " + to_string(s.ref.kind) +
+                 " patch: keeps its rectangle: " + why);
+            s.doc += " Not trimmed after all (fallback to the rectangle): " + why + ".";
+            outline_.clear();
+            fill_.clear();
+            changed = true;
+          }
+        }
+      }
     }
-    for (auto& s : prog_.patches) assemble(s);
+    for (auto& s : prog_.patches) assemble(s, true);
     return std::move(prog_);
   }
 
@@ -263,7 +284,27 @@ class Builder {
     return outline_[id] = parts;
   }
 
-  void assemble(csg::PatchSolid& s) {
+  // "": the patch body is one piece, or only loose islands; else why it is split.
+  std::string split_reason(const csg::PatchSolid& s) {
+    const auto pieces = eng_.eval(s.body).components();
+    if (pieces.size() <= 1) return "";
+    const ComponentGeometry& cg = k_.component(s.ref.component);
+    const bool vert = s.ref.kind == PatchKind::vertical;
+    const double yc = vert ? cg.Y_V : cg.Y_H;
+    int hinged = 0, convex_only = 0;
+    for (const Solid& piece : pieces) {
+      const Box3 b = piece.bbox();
+      const bool at_concave = vert ? b.min.y <= yc + 1e-3 : b.max.y >= yc - 1e-3;
+      const bool at_convex = vert ? b.max.y >= cg.Y_C - 1e-3 : b.min.y <= cg.Y_C + 1e-3;
+      hinged += at_concave;
+      convex_only += at_convex && !at_concave;
+    }
+    if (convex_only) return "the cut-outs of its children split it: a piece hangs on its convex fold only";
+    (void)hinged;
+    return "";
+  }
+
+  void assemble(csg::PatchSolid& s, bool final) {
     const Rect fr = k_.flat_rect(s.ref);
     const double margin = d_.print.g + 1.0;
     std::vector<NodeP> parts;
@@ -306,7 +347,7 @@ class Builder {
       parts.push_back(csg::cut_node(c, target_ ? top_ : 1.0));
     }
     s.body = parts.size() == 1 ? parts[0] : csg::subtract(parts);
-    if (target_) remove_islands(s);
+    if (target_ && final) remove_islands(s);
   }
 
   // Pieces that do not reach the patch's concave end are removed (SPEC §4.6).

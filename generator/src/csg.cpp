@@ -157,21 +157,22 @@ NodeP target_node() {
   n.op = Node::Op::target;
   return make(std::move(n));
 }
-NodeP to_folded(PatchKind kind, const Vec3& pivot, NodeP child) {
+namespace {
+NodeP pose_node(Node::Op op, PatchKind kind, const Vec3& pivot, NodeP child) {
   Node n;
-  n.op = Node::Op::to_folded;
+  n.op = op;
   n.kind = kind;
   n.pivot = pivot;
   n.kids = {std::move(child)};
   return make(std::move(n));
 }
+}  // namespace
+
+NodeP to_folded(PatchKind kind, const Vec3& pivot, NodeP child) {
+  return pose_node(Node::Op::to_folded, kind, pivot, std::move(child));
+}
 NodeP to_flat(PatchKind kind, const Vec3& pivot, NodeP child) {
-  Node n;
-  n.op = Node::Op::to_flat;
-  n.kind = kind;
-  n.pivot = pivot;
-  n.kids = {std::move(child)};
-  return make(std::move(n));
+  return pose_node(Node::Op::to_flat, kind, pivot, std::move(child));
 }
 NodeP call(const std::string& module) {
   Node n;

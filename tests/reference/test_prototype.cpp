@@ -48,6 +48,20 @@ Vec3 from_proto(const double p[3]) { return {p[0], -p[2], p[1]}; }
 
 constexpr double kTol = 1e-3 + 5e-4;  // the table is rounded to 3 decimals
 
+// Imports the bunny layout into a fresh folder with popup90 import-layout; returns the design path.
+std::string import_bunny(const std::string& folder, const std::string& extra) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::absolute(folder);
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string design = (out / "bunny.popup.json").string();
+  const test::Cmd imp = test::run(std::string(POPUP90_BIN) + " import-layout " + layout_path() +
+                                  " --base 100,73.483635,44.757919 --scale 10 " + extra + " -o " + design);
+  INFO(imp.out);
+  REQUIRE(imp.rc == 0);
+  return design;
+}
+
 }  // namespace
 
 TEST_CASE("bunny layout import reproduces every number of prototype-analysis table 1.7") {
@@ -104,14 +118,8 @@ TEST_CASE("a layout whose last line has no newline still yields every component"
 
 TEST_CASE("the imported bunny layout renders as a planar pop-up: one closed manifold matching the analytic solid") {
   namespace fs = std::filesystem;
-  const fs::path out = fs::absolute("reference_out");
-  fs::remove_all(out);
-  fs::create_directories(out);
-  const std::string design = (out / "bunny.popup.json").string();
-  const test::Cmd imp = test::run(std::string(POPUP90_BIN) + " import-layout " + layout_path() +
-                                  " --base 100,73.483635,44.757919 --scale 10 -o " + design);
-  INFO(imp.out);
-  REQUIRE(imp.rc == 0);
+  const std::string design = import_bunny("reference_out", "");
+  const fs::path out = fs::path(design).parent_path();
   const test::Cmd ren = test::run(std::string(POPUP90_BIN) + " render " + design + " -o " + (out / "bunny.stl").string());
   INFO(ren.out);
   REQUIRE(ren.rc == 0);
@@ -129,15 +137,8 @@ TEST_CASE("the imported bunny layout renders as a planar pop-up: one closed mani
 
 TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.stl, one manifold, engines agree") {
   namespace fs = std::filesystem;
-  const fs::path out = fs::absolute("reference_bunny");
-  fs::remove_all(out);
-  fs::create_directories(out);
-  const std::string design = (out / "bunny.popup.json").string();
-  const test::Cmd imp = test::run(std::string(POPUP90_BIN) + " import-layout " + layout_path() +
-                                  " --base 100,73.483635,44.757919 --scale 10 --up y --target " + shared_dir() +
-                                  "/data/reference/bunny.stl -o " + design);
-  INFO(imp.out);
-  REQUIRE(imp.rc == 0);
+  const std::string design = import_bunny("reference_bunny", "--up y --target " + shared_dir() + "/data/reference/bunny.stl");
+  const fs::path out = fs::path(design).parent_path();
   auto render = [&](const std::string& engine) {
     const std::string stl = (out / engine / "bunny.stl").string();
     const test::Cmd r = test::run(std::string(POPUP90_BIN) + " render " + design + " --engine " + engine + " -o " + stl);
