@@ -1,5 +1,6 @@
 #include "popup90/scad_emitter.hpp"
 
+#include <cctype>
 #include <cstdio>
 #include <sstream>
 
@@ -138,6 +139,12 @@ std::string emit_scad(const csg::Program& prog, const ScadOptions& opt) {
   if (!tmpl.is_valid()) throw Error("internal: invalid .scad template: " + tmpl.error_message());
   data d;
   d.set("name", prog.name);
+  // Module names: the design name as an OpenSCAD identifier ("double-torus" -> "double_torus").
+  std::string ident = prog.name;
+  for (char& c : ident)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  if (ident.empty() || std::isdigit(static_cast<unsigned char>(ident[0]))) ident = "p_" + ident;
+  d.set("ident", ident);
   d.set("version", std::string(POPUP90_VERSION));
   d.set("source", opt.source);
   d.set("summary", opt.summary);

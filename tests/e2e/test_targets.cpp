@@ -70,7 +70,7 @@ TEST_CASE("the torus keeps its hole: trimmed ring, no material behind it") {
 }
 
 TEST_CASE("openscad renders the same solid as the native engine") {
-  for (const char* name : {"torus", "tower"}) {
+  for (const char* name : {"torus", "tower", "double-torus", "bunny"}) {
     CAPTURE(name);
     const fs::path out = fs::absolute("targets_out") / (std::string(name) + "_engines");
     fs::remove_all(out);
