@@ -99,6 +99,10 @@ class Builder {
       }
     }
     for (auto& s : prog_.patches) assemble(s, true);
+    // Trimmings of patches that fell back are used by nothing.
+    std::erase_if(prog_.modules, [&](const csg::Module& m) {
+      return m.name.rfind("trimmed_", 0) == 0 && !trimmed_["patch_" + m.name.substr(8)];
+    });
     return std::move(prog_);
   }
 
@@ -210,12 +214,6 @@ class Builder {
     }
   }
 
-  // The patch at 90°: trimmed slab or the rectangle.
-  NodeP slab90(const csg::PatchSolid& s) {
-    if (trimmed_.count(s.module) && trimmed_.at(s.module)) return csg::call("trimmed_" + short_name(s.ref));
-    return csg::to_folded(s.ref.kind, s.pivot, csg::slab_node(s.slab));
-  }
-
   // Spatial segmentation (paper Eq. 3–4, prototype order and blocks), in the 90° frame.
   void segment() {
     const double U = d_.base.width, H = d_.base.height, D = d_.base.depth;
@@ -310,12 +308,15 @@ class Builder {
     std::vector<NodeP> parts;
     const bool trimmed = trimmed_.count(s.module) && trimmed_.at(s.module);
     const auto rel = relief_.find(s.module);
-    if (!trimmed && rel == relief_.end()) {
+    // Trimmed slab and relief are made at 90° and laid flat together; a rectangle slab is flat already.
+    std::vector<NodeP> at90;
+    if (trimmed) at90.push_back(csg::call("trimmed_" + short_name(s.ref)));
+    if (rel != relief_.end()) at90.push_back(rel->second);
+    if (at90.empty()) {
       parts.push_back(csg::slab_node(s.slab));
     } else {
-      std::vector<NodeP> at90{slab90(s)};
-      if (rel != relief_.end()) at90.push_back(rel->second);
-      parts.push_back(csg::to_flat(s.ref.kind, s.pivot, at90.size() == 1 ? at90[0] : csg::unite(at90)));
+      const NodeP laid = csg::to_flat(s.ref.kind, s.pivot, at90.size() == 1 ? at90[0] : csg::unite(at90));
+      parts.push_back(trimmed ? laid : csg::unite({csg::slab_node(s.slab), laid}));
       s.planar = false;
     }
     for (const auto& c : s.cuts) parts.push_back(csg::cut_node(c, target_ ? top_ : 1.0));

@@ -40,7 +40,7 @@ void check_print(const std::string& name, const Mesh& m) {
   int trimmed = 0, fallback = 0;
   for (const auto& n : prep.program.notes) fallback += n.find("keeps its rectangle") != std::string::npos;
   for (const auto& m : prep.program.modules) trimmed += m.name.rfind("trimmed_", 0) == 0;
-  MESSAGE(name << ": " << prep.design.components.size() * 2 << " patches, " << trimmed - fallback << " trimmed, "
+  MESSAGE(name << ": " << prep.design.components.size() * 2 << " patches, " << trimmed << " trimmed, "
                << fallback << " fallen back; volume " << r.volume << " mm3");
 }
 
@@ -78,7 +78,7 @@ TEST_CASE("openscad renders the same solid as the native engine") {
     const Mesh o = render_with(name, "openscad", out / "openscad");
     check_print(name, o);
     const VoxelCompare v = voxel_compare(n, o, 0.25);
-    MESSAGE(name << ": voxel IoU native vs openscad at 0.25 mm: " << v.iou);
+    MESSAGE(std::string(name) << ": voxel IoU native vs openscad at 0.25 mm: " << v.iou);
     CHECK(v.iou >= 0.99);
     CHECK(analyze(n).volume == doctest::Approx(analyze(o).volume).epsilon(0.005));
   }
