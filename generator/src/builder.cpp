@@ -59,7 +59,7 @@ std::vector<std::pair<double, double>> x_cover(const Solid& s) {
 class Builder {
  public:
   Builder(const Design& d, const Kinematics& k, const Mesh* target)
-      : d_(d), k_(k), target_(target), eng_(prog_, d.print, target) {
+      : d_(d), k_(k), target_(target), engine_(std::make_shared<NativeEngine>(prog_, d.print, target)), eng_(*engine_) {
     prog_.name = d.name;
     prog_.defaults = d.print;
     prog_.card = k.card();
@@ -111,7 +111,13 @@ class Builder {
   const Kinematics& k_;
   const Mesh* target_;
   csg::Program prog_;
-  NativeEngine eng_;
+  std::shared_ptr<NativeEngine> engine_;
+  NativeEngine& eng_;
+
+ public:
+  std::shared_ptr<NativeEngine> engine() const { return engine_; }
+
+ private:
   double top_ = 1;
   std::map<std::string, bool> trimmed_;           // module name -> trimmed (else rectangle)
   std::map<std::string, NodeP> relief_;           // patch module -> relief node (90° frame)
@@ -388,8 +394,12 @@ class Builder {
 
 }  // namespace
 
-csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target) {
-  return Builder(d, k, target).run();
+csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target,
+                           std::shared_ptr<NativeEngine>* engine) {
+  Builder b(d, k, target);
+  csg::Program prog = b.run();
+  if (engine) *engine = b.engine();
+  return prog;
 }
 
 }  // namespace popup90

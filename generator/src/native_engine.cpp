@@ -178,7 +178,7 @@ std::vector<Solid> Solid::components() const {
 }
 
 struct NativeEngine::State {
-  const csg::Program& prog;
+  const csg::Program* prog;
   PrintParams params;
   ESM target;
   bool has_target = false;
@@ -187,7 +187,7 @@ struct NativeEngine::State {
 };
 
 NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target)
-    : st_(new State{prog, params, {}, target != nullptr, {}, {}}) {
+    : st_(new State{&prog, params, {}, target != nullptr, {}, {}}) {
   if (target) {
     std::vector<ESM::Vertex_index> vs;
     for (const auto& v : target->vertices) vs.push_back(st_->target.add_vertex(P3(v.x, v.y, v.z)));
@@ -195,6 +195,8 @@ NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, 
   }
 }
 NativeEngine::~NativeEngine() = default;
+void NativeEngine::rebind(const csg::Program& prog) { st_->prog = &prog; }
+const PrintParams& NativeEngine::params() const { return st_->params; }
 
 namespace {
 enum class Bool { unite, intersect, subtract };
@@ -298,7 +300,7 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
   if (n.op == Op::call) {
     auto it = st_->modules.find(n.name);
     if (it != st_->modules.end()) return it->second;
-    for (const auto& m : st_->prog.modules)
+    for (const auto& m : st_->prog->modules)
       if (m.name == n.name) return st_->modules[n.name] = eval(m.body);
     throw Error("native engine: no module " + n.name);
   }
@@ -356,10 +358,10 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
   return out;
 }
 
-Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog.patches.at(i).body); }
+Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog->patches.at(i).body); }
 
 Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
-  const size_t n = st_->prog.patches.size();
+  const size_t n = st_->prog->patches.size();
   ESM all;
   for (size_t i = 0; i < n; ++i) {
     if (progress) progress(i, n);

@@ -47,13 +47,13 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   if (d.print.T_f >= d.print.T)
     throw Error("T_f = " + fmt_len(d.print.T_f) + " must be less than T = " + fmt_len(d.print.T));
   Kinematics k(d);
-  Prepared p{d, k, std::nullopt, {}, check_constraints(d, k), {}, 0};
+  Prepared p{d, k, std::nullopt, {}, check_constraints(d, k), {}, 0, nullptr};
   if (d.target) p.target = load_target(d, &p.target_info);
   double m = std::numeric_limits<double>::infinity();
   for (const auto& g : k.components())
     if (g.id != 0) m = std::min({m, g.a, g.b, g.attached.w - g.b, g.attached.v - g.a});
   p.min_length = std::isfinite(m) ? std::floor(m * 1000) / 1000 : std::min(d.base.height, d.base.depth);
-  p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr);
+  p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr, &p.engine);
   return p;
 }
 
@@ -132,7 +132,13 @@ void render_native(const Prepared& p, const RenderOptions& o, RenderResult& r) {
     else if (k == "g_f") params.g_f = v;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  NativeEngine eng(p.program, params, p.target ? &*p.target : nullptr);
+  // The builder's engine already evaluated most of the print at the design's parameters.
+  const PrintParams& used = p.engine ? p.engine->params() : params;
+  const bool same = used.T == params.T && used.T_f == params.T_f && used.g == params.g && used.g_f == params.g_f;
+  std::shared_ptr<NativeEngine> own;
+  if (!same || !p.engine) own = std::make_shared<NativeEngine>(p.program, params, p.target ? &*p.target : nullptr);
+  NativeEngine& eng = own ? *own : *p.engine;
+  eng.rebind(p.program);
   const bool tty = o.progress && isatty(2);
   const Mesh mesh = eng.print([&](size_t done, size_t total) {
     if (tty)

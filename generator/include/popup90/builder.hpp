@@ -2,6 +2,8 @@
 // relief, as one CSG program. Decisions OpenSCAD cannot take (fallbacks, islands, hole fills)
 // are taken here by evaluating sub-trees with the native engine, and written as comments.
 #pragma once
+#include <memory>
+
 #include "popup90/csg.hpp"
 #include "popup90/mesh.hpp"
 
@@ -10,6 +12,10 @@ namespace popup90 {
 // One PatchSolid per patch (base wall and floor first, then V and H of each component in
 // design order). `target`: the placed target mesh, or null for a planar pop-up. The design is
 // assumed to pass check_constraints().
-csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target = nullptr);
+// `engine`, if given, receives the native engine the decisions were taken with: its cache holds
+// most of the print already (rebind it to the program where the program ends up).
+class NativeEngine;
+csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target = nullptr,
+                           std::shared_ptr<NativeEngine>* engine = nullptr);
 
 }  // namespace popup90

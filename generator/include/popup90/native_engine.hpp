@@ -39,6 +39,9 @@ class NativeEngine {
   // `target`: the placed target mesh (90° frame), or null for planar designs.
   NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target);
   ~NativeEngine();
+  // Points the engine at the same program after it moved (results stay cached by node).
+  void rebind(const csg::Program& prog);
+  const PrintParams& params() const;
 
   Solid eval(const csg::NodeP& n);          // modules (call nodes) are evaluated once
   Solid eval_patch(size_t i);               // program.patches[i].body

@@ -10,6 +10,7 @@
 #include "popup90/design.hpp"
 #include "popup90/kinematics.hpp"
 #include "popup90/mesh.hpp"
+#include "popup90/native_engine.hpp"
 #include "popup90/target_mesh.hpp"
 
 namespace popup90 {
@@ -24,6 +25,7 @@ struct Prepared {
   std::vector<Violation> violations;
   csg::Program program;
   double min_length = 0;  // shortest patch / free length (T must not exceed it)
+  std::shared_ptr<NativeEngine> engine;  // took the builder's decisions; reused by native renders
 };
 Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {});
 
