@@ -22,7 +22,7 @@ void render_example(const std::string& name) {
   const fs::path out = fs::absolute("e2e_out") / name;
   fs::remove_all(out);
   const std::string stl = (out / (name + ".stl")).string();
-  const Cmd c = run(std::string(POPUP90_BIN) + " render " + example(name) + " -o " + stl);
+  const Cmd c = run(std::string(POPUP90_BIN) + " render " + example(name) + " --engine openscad -o " + stl);
   INFO(c.out);
   REQUIRE(c.rc == 0);
   CHECK(c.out.find("openscad 2") != std::string::npos);  // the openscad time is reported
@@ -51,6 +51,17 @@ void render_example(const std::string& name) {
   CHECK(std::abs(r.volume - analytic) / analytic < 1e-3);
   check_thickness_field(m, prep, p);
   check_hinges(m, prep, p);
+
+  // The native engine (the default, --engine auto) renders the same solid.
+  const std::string nstl = (out / "native" / (name + ".stl")).string();
+  const Cmd nc = run(std::string(POPUP90_BIN) + " render " + example(name) + " -o " + nstl);
+  INFO(nc.out);
+  REQUIRE(nc.rc == 0);
+  CHECK(nc.out.find("engine auto: native") != std::string::npos);
+  const Mesh nm = read_stl(nstl);
+  CHECK(analyze(nm).closed_manifold());
+  CHECK(analyze(nm).volume == doctest::Approx(analytic).epsilon(1e-3));
+  check_thickness_field(nm, prep, p);
 
   // -D T=3 on the generated file changes the volume as the formula predicts.
   const std::string scad = (out / (name + ".scad")).string();
