@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""popup90 benchmark: wall time, peak memory and output triangles per engine, and `generate` alone.
+
+Usage: python3 bench/run.py [--timeout SECONDS] [--repeat N]   (from the repository, after scripts/build.sh)
+Designs: the prototype's bunny (../shared, skipped when absent), Debian libcgal-demo's bunny00.off
+(75k triangles, 10 components), and a synthetic design of 32 components over npm's bunny.
+Writes bench/RESULTS.md.
+"""
+import argparse, json, os, platform, re, statistics, subprocess, sys, tarfile, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+POPUP = os.path.join(ROOT, "build", "generator", "popup90")
+WORK = os.path.join(ROOT, "build", "bench")
+SHARED = os.environ.get("POPUP90_SHARED", os.path.join(ROOT, "..", "shared"))
+
+
+def run(cmd, timeout):
+    """Runs cmd under GNU time; returns (seconds, peak RSS in MiB, stdout+stderr, status)."""
+    t0 = time.monotonic()
+    try:
+        p = subprocess.run(["/usr/bin/time", "-f", "POPUP90_MAXRSS_KB %M"] + cmd, capture_output=True, text=True,
+                           timeout=timeout)
+        status, out = p.returncode, p.stdout + p.stderr
+    except subprocess.TimeoutExpired as e:
+        out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
+        status = "timeout"
+    dt = time.monotonic() - t0
+    m = re.search(r"POPUP90_MAXRSS_KB (\d+)", out)
+    return dt, (int(m.group(1)) / 1024.0 if m else float("nan")), out, status
+
+
+def designs():
+    os.makedirs(WORK, exist_ok=True)
+    out = []
+    layout = os.path.join(SHARED, "data", "reference", "bunny_layout.txt")
+    if os.path.exists(layout):
+        d = os.path.join(WORK, "proto_bunny.popup.json")
+        subprocess.run([POPUP, "import-layout", layout, "--base", "100,73.483635,44.757919", "--scale", "10", "--up", "y",
+                        "--target", os.path.join(SHARED, "data", "reference", "bunny.stl"), "-o", d, "--force"],
+                       check=True, capture_output=True)
+        out.append(("prototype bunny (4.8k triangles, 7 components)", d))
+    else:
+        print(f"bench: {layout} absent: the prototype's bunny is skipped", file=sys.stderr)
+    b00 = os.path.join(WORK, "bunny00.off")
+    if not os.path.exists(b00):
+        with tarfile.open("/usr/share/doc/libcgal-dev/data.tar.gz") as t:
+            with open(b00, "wb") as f:
+                f.write(t.extractfile("data/meshes/bunny00.off").read())
+    out.append(("libcgal-demo bunny00 (75k triangles, 10 components)", os.path.join(ROOT, "bench", "bunny00.popup.json")))
+    # Synthetic: 16 base children, each with a step in front of it: 32 components over npm's bunny.
+    comps = []
+    for i in range(16):
+        cid = 2 * i + 1
+        comps.append({"id": cid, "parent": 0, "fold": "base", "x": 2 + 6 * i, "width": 5, "height": 40 + (i % 4) * 5,
+                      "depth": 15 + (i % 3) * 4})
+        comps.append({"id": cid + 1, "parent": cid, "fold": "vertical", "x": 1, "width": 3, "height": 18, "depth": 5})
+    syn = {"format": "popup90/1", "name": "synthetic32", "base": {"width": 100, "height": 76, "depth": 46},
+           "target": {"file": os.path.join(ROOT, "examples", "bunny", "bunny.off"), "scale": 8, "up": "y",
+                      "translate": [50, -5, -1]}, "components": comps}
+    sp = os.path.join(WORK, "synthetic32.popup.json")
+    with open(sp, "w") as f:
+        json.dump(syn, f, indent=1)
+    out.append(("synthetic (32 components over npm's bunny, 3.7k triangles)", sp))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--timeout", type=float, default=600)
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args()
+    rows = []
+    for title, design in designs():
+        chk = subprocess.run([POPUP, "check", design], capture_output=True, text=True)
+        if chk.returncode != 0:
+            sys.exit(f"bench: {design} does not pass its constraints:\n{chk.stderr}")
+        name = os.path.splitext(os.path.splitext(os.path.basename(design))[0])[0]
+        gen = [run([POPUP, "generate", design, "-o", os.path.join(WORK, name, "gen"), "--force"], a.timeout)
+               for _ in range(a.repeat)]
+        rows.append((title, "generate", statistics.median(g[0] for g in gen), max(g[1] for g in gen), "-", "ok"))
+        for engine in ("native", "wasm", "openscad"):
+            reps = a.repeat if engine != "openscad" else 1
+            res = []
+            for _ in range(reps):
+                stl = os.path.join(WORK, name, engine, name + ".stl")
+                res.append(run([POPUP, "render", design, "--engine", engine, "-q", "-o", stl, "--force"], a.timeout))
+            dt = statistics.median(r[0] for r in res)
+            m = re.search(r"wrote .*?: (\d+) triangles", res[-1][2])
+            status = "ok" if res[-1][3] == 0 else ("timeout" if res[-1][3] == "timeout" else "failed")
+            rows.append((title, engine, dt, max(r[1] for r in res), m.group(1) if m else "-", status))
+            print(f"{title:55s} {engine:9s} {dt:7.2f} s {rows[-1][3]:7.0f} MiB {rows[-1][4]:>7s} {status}", flush=True)
+    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
+    mem = next((l.split()[1] for l in open("/proc/meminfo") if l.startswith("MemTotal")), "?")
+    with open(os.path.join(ROOT, "bench", "RESULTS.md"), "w") as f:
+        f.write("# popup90 benchmark\n\n")
+        f.write(f"Machine: {os.cpu_count()} cores, {cpu}, {int(mem) // 1024 // 1024} GiB; {platform.platform()}.\n")
+        f.write(f"Command: `python3 bench/run.py` (median of {a.repeat} runs, openscad once; timeout {a.timeout:.0f} s).\n")
+        f.write("Wall time is end to end (design in, checked, generated, rendered, validated, STL out); peak memory is\n"
+                "GNU time's maximum resident set of the run (popup90, or the openscad / node it waits for).\n\n")
+        f.write("| design | engine | wall time (s) | peak memory (MiB) | output triangles | status |\n|---|---|---|---|---|---|\n")
+        for r in rows:
+            mem = "-" if r[3] != r[3] else f"{r[3]:.0f}"  # nan: killed at the timeout
+            f.write(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {mem} | {r[4]} | {r[5]} |\n")
+    print("bench: wrote bench/RESULTS.md")
+
+
+if __name__ == "__main__":
+    main()
