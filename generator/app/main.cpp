@@ -105,14 +105,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*gen) {
-      Prepared p = prepare(design, overrides_of(defines));
+      Prepared p = prepare(design, overrides_of(defines), true);
       if (int rc = report_violations(p, allow_invalid)) return rc;
       const std::string scad = generate(p, {out, standalone, force});
       std::printf("wrote %s\n", scad.c_str());
       return 0;
     }
     if (*ren) {
-      const Prepared p = prepare(design, overrides_of(defines));
+      const Prepared p = prepare(design, overrides_of(defines), !quiet);
       if (int rc = report_violations(p, allow_invalid)) return rc;
       RenderOptions o;
       o.stl_path = out;

@@ -15,6 +15,7 @@
 #include "popup90/builder.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <map>
 
 #include "popup90/error.hpp"
@@ -67,14 +68,19 @@ class Builder {
     top_ = std::max(d.base.height, d.base.depth) + 1.0;
   }
 
+  std::function<void(const std::string&)> progress;
+
   csg::Program run() {
     std::vector<PatchRef> refs{{0, PatchKind::vertical}, {0, PatchKind::horizontal}};
     for (const auto& c : d_.components) refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
     for (const PatchRef& r : refs) prog_.patches.push_back(base_solid(r));
     prog_.stats.patches = static_cast<int>(refs.size()) - 2;
     if (target_) {
-      for (auto& s : prog_.patches)
-        if (s.ref.component != 0) trim(s);
+      for (size_t i = 2; i < prog_.patches.size(); ++i) {
+        tell("trimming patch " + std::to_string(i - 1) + " of " + std::to_string(prog_.patches.size() - 2));
+        trim(prog_.patches[i]);
+      }
+      tell("segmenting the space");
       segment();
       // A trimmed patch that its children's cut-outs split (a piece hinged only at the convex
       // fold) would break the mechanism: it keeps its rectangle instead, as the prototype's
@@ -98,7 +104,10 @@ class Builder {
         }
       }
     }
-    for (auto& s : prog_.patches) assemble(s, true);
+    for (size_t i = 0; i < prog_.patches.size(); ++i) {
+      tell("assembling patch " + std::to_string(i + 1) + " of " + std::to_string(prog_.patches.size()));
+      assemble(prog_.patches[i], true);
+    }
     // Trimmings of patches that fell back are used by nothing.
     std::erase_if(prog_.modules, [&](const csg::Module& m) {
       return m.name.rfind("trimmed_", 0) == 0 && !trimmed_["patch_" + m.name.substr(8)];
@@ -127,6 +136,9 @@ class Builder {
   const Expr g = Expr::of(csg::g), g_f = Expr::of(csg::g_f);
 
   void note(const std::string& s) { prog_.notes.push_back(s); }
+  void tell(const std::string& s) const {
+    if (progress) progress(s);
+  }
 
   // Slab, documentation and overhang strips: everything a patch has without a target.
   csg::PatchSolid base_solid(PatchRef r) {
@@ -395,8 +407,9 @@ class Builder {
 }  // namespace
 
 csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target,
-                           std::shared_ptr<NativeEngine>* engine) {
+                           std::shared_ptr<NativeEngine>* engine, const std::function<void(const std::string&)>& progress) {
   Builder b(d, k, target);
+  b.progress = progress;
   csg::Program prog = b.run();
   if (engine) *engine = b.engine();
   return prog;

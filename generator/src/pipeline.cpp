@@ -35,7 +35,7 @@ void parse_define(const std::string& def, std::map<std::string, double>& overrid
   }
 }
 
-Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides) {
+Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides, bool progress) {
   Design d = load_design(design_path);
   for (const auto& [k, v] : overrides) {
     if (k == "T") d.print.T = v;
@@ -53,7 +53,14 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   for (const auto& g : k.components())
     if (g.id != 0) m = std::min({m, g.a, g.b, g.attached.w - g.b, g.attached.v - g.a});
   p.min_length = std::isfinite(m) ? std::floor(m * 1000) / 1000 : std::min(d.base.height, d.base.depth);
-  p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr, &p.engine);
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool tty = progress && isatty(2);
+  p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr, &p.engine, [&](const std::string& what) {
+    if (tty)
+      std::fprintf(stderr, "\r\033[K  native: %s, %.1f s", what.c_str(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  });
+  if (tty) std::fprintf(stderr, "\r\033[K");
   return p;
 }
 

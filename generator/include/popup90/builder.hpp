@@ -2,7 +2,9 @@
 // relief, as one CSG program. Decisions OpenSCAD cannot take (fallbacks, islands, hole fills)
 // are taken here by evaluating sub-trees with the native engine, and written as comments.
 #pragma once
+#include <functional>
 #include <memory>
+#include <string>
 
 #include "popup90/csg.hpp"
 #include "popup90/mesh.hpp"
@@ -16,6 +18,7 @@ namespace popup90 {
 // most of the print already (rebind it to the program where the program ends up).
 class NativeEngine;
 csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target = nullptr,
-                           std::shared_ptr<NativeEngine>* engine = nullptr);
+                           std::shared_ptr<NativeEngine>* engine = nullptr,
+                           const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace popup90

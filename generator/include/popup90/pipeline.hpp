@@ -27,7 +27,9 @@ struct Prepared {
   double min_length = 0;  // shortest patch / free length (T must not exceed it)
   std::shared_ptr<NativeEngine> engine;  // took the builder's decisions; reused by native renders
 };
-Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {});
+// `progress`: a status line on stderr while the geometry is built (only where stderr is a terminal).
+Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {},
+                 bool progress = false);
 
 struct GenerateOptions {
   std::string out_dir;
