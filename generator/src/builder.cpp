@@ -91,7 +91,9 @@ class Builder {
           if (s.ref.component == 0 || !trimmed_[s.module]) continue;
           csg::PatchSolid trial = s;
           assemble(trial, false);
-          if (const std::string why = split_reason(trial); !why.empty()) {
+          const std::string why = split_reason(trial);
+          if (why.empty()) s.body = trial.body;  // final unless a later fallback changes an outline
+          if (!why.empty()) {
             trimmed_[s.module] = false;
             prog_.stats.trimmed--, prog_.stats.fallbacks++;
             note("component " + std::to_string(s.ref.component) + ", " + to_string(s.ref.kind) +
@@ -106,7 +108,10 @@ class Builder {
     }
     for (size_t i = 0; i < prog_.patches.size(); ++i) {
       tell("assembling patch " + std::to_string(i + 1) + " of " + std::to_string(prog_.patches.size()));
-      assemble(prog_.patches[i], true);
+      csg::PatchSolid& s = prog_.patches[i];
+      // Trimmed patches were assembled by the last pass above (nothing changed since).
+      if (s.ref.component != 0 && trimmed_[s.module] && s.body) remove_islands(s);
+      else assemble(s, true);
     }
     // Trimmings of patches that fell back are used by nothing.
     std::erase_if(prog_.modules, [&](const csg::Module& m) {

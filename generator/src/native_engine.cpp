@@ -362,12 +362,21 @@ Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog->patches.at(i).
 
 Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
   const size_t n = st_->prog->patches.size();
-  ESM all;
+  std::vector<ESM> parts;
   for (size_t i = 0; i < n; ++i) {
     if (progress) progress(i, n);
-    all = boolean(all, eval_patch(i).impl().m, Bool::unite);
+    parts.push_back(eval_patch(i).impl().m);
   }
   if (progress) progress(n, n);
+  // Balanced union: neighbours in the patch order are mostly neighbours on the card, and no
+  // corefinement runs against the whole accumulated print more than log2(n) times.
+  while (parts.size() > 1) {
+    std::vector<ESM> next;
+    for (size_t i = 0; i + 1 < parts.size(); i += 2) next.push_back(boolean(parts[i], parts[i + 1], Bool::unite));
+    if (parts.size() % 2) next.push_back(std::move(parts.back()));
+    parts = std::move(next);
+  }
+  ESM all = parts.empty() ? ESM() : std::move(parts[0]);
   PMP::transform(EK::Aff_transformation_3(CGAL::TRANSLATION, EK::Vector_3(0, 0, st_->params.T)), all);
   Mesh out = wrap(ESM(all)).mesh();
   if (analyze(as_stored(out)).closed_manifold()) return out;
