@@ -239,7 +239,7 @@ class Builder {
 
   // Spatial segmentation (paper Eq. 3–4, prototype order and blocks), in the 90° frame.
   void segment() {
-    const double U = d_.base.width, H = d_.base.height, D = d_.base.depth;
+    const double H = d_.base.height, D = d_.base.depth;
     std::vector<const ComponentGeometry*> cs;
     for (const auto& c : k_.components())
       if (c.id != 0) cs.push_back(&c);
@@ -247,7 +247,6 @@ class Builder {
     auto vorder = cs, horder = cs;
     std::stable_sort(vorder.begin(), vorder.end(), [](auto a, auto b) { return a->vfold.origin.y < b->vfold.origin.y; });
     std::stable_sort(horder.begin(), horder.end(), [](auto a, auto b) { return a->hfold.origin.z > b->hfold.origin.z; });
-    (void)U;
     std::vector<NodeP> blocks;
     for (const ComponentGeometry* c : vorder) {
       const double zv = c->vfold.origin.z, zc = c->hfold.origin.z, yv = c->vfold.origin.y;
@@ -312,16 +311,12 @@ class Builder {
     const ComponentGeometry& cg = k_.component(s.ref.component);
     const bool vert = s.ref.kind == PatchKind::vertical;
     const double yc = vert ? cg.Y_V : cg.Y_H;
-    int hinged = 0, convex_only = 0;
     for (const Solid& piece : pieces) {
       const Box3 b = piece.bbox();
       const bool at_concave = vert ? b.min.y <= yc + 1e-3 : b.max.y >= yc - 1e-3;
       const bool at_convex = vert ? b.max.y >= cg.Y_C - 1e-3 : b.min.y <= cg.Y_C + 1e-3;
-      hinged += at_concave;
-      convex_only += at_convex && !at_concave;
+      if (at_convex && !at_concave) return "the cut-outs of its children split it: a piece hangs on its convex fold only";
     }
-    if (convex_only) return "the cut-outs of its children split it: a piece hangs on its convex fold only";
-    (void)hinged;
     return "";
   }
 
