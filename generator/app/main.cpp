@@ -129,10 +129,12 @@ int main(int argc, char** argv) {
       const RenderResult r = render(p, o);
       if (p.target) {
         const auto& st = p.program.stats;
+        std::string repairs;
+        for (const auto& r : p.target_info.repairs) repairs += (repairs.empty() ? " (repaired: " : "; ") + r;
+        if (!repairs.empty()) repairs += ")";
         std::printf("target %s: %zu triangles%s; %d patches: %d trimmed, %d kept their rectangle, %d islands removed; relief %.0f mm3\n",
-                    p.target_info.path.c_str(), p.target_info.triangles,
-                    p.target_info.repairs.empty() ? "" : (" (" + p.target_info.repairs.front() + ")").c_str(), st.patches,
-                    st.trimmed, st.fallbacks, st.islands, st.relief_volume);
+                    p.target_info.path.c_str(), p.target_info.triangles, repairs.c_str(), st.patches, st.trimmed,
+                    st.fallbacks, st.islands, st.relief_volume);
         for (const auto& n : p.program.notes) std::printf("  %s\n", n.c_str());
       }
       std::printf("wrote %s: %s (%s: %.1f s)\n", out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
