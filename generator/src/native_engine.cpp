@@ -49,11 +49,6 @@ Solid wrap(ESM&& m) {
   return Solid(p);
 }
 
-// Cuts the lazy-exact history so repeated booleans stay fast.
-void exactify(ESM& m) {
-  for (auto v : m.vertices()) m.point(v).exact();  // computing the exact value prunes its DAG
-}
-
 // Extrudes a simple polygon: pts are (u, v) pairs mapped by `to3(u, v, w)`, w in [w0, w1].
 template <class F>
 ESM prism(Poly2 pts, double w0, double w1, F to3) {
@@ -224,7 +219,6 @@ ESM boolean(const ESM& a, const ESM& b, Bool op) {
     case Bool::subtract: ok = PMP::corefine_and_compute_difference(A, B, out); break;
   }
   if (!ok) throw Error("native engine: a boolean produced a non-manifold result");
-  exactify(out);
   return out;
 }
 
