@@ -100,7 +100,7 @@ class Builder {
                  " patch: keeps its rectangle: " + why);
             s.doc += " Not trimmed after all (fallback to the rectangle): " + why + ".";
             outline_.clear();
-            fill_.clear();
+            outline_cut_.clear();
             changed = true;
           }
         }
@@ -136,7 +136,7 @@ class Builder {
   std::map<std::string, bool> trimmed_;           // module name -> trimmed (else rectangle)
   std::map<std::string, NodeP> relief_;           // patch module -> relief node (90° frame)
   std::map<int, std::vector<NodeP>> outline_;     // component -> its flat solids for outline cuts
-  std::map<int, std::vector<std::vector<std::array<double, 2>>>> fill_;
+  std::map<int, NodeP> outline_cut_;             // component -> its outline cut-out (with filled holes)
 
   const Expr g = Expr::of(csg::g), g_f = Expr::of(csg::g_f);
 
@@ -349,12 +349,16 @@ class Builder {
       const auto& outline = target_ ? outline_of(dg.id) : std::vector<NodeP>{};
       if (!outline.empty()) {
         // Holes of the grown outline are filled: ancestor material inside a ring would float.
-        if (!fill_.count(dg.id)) fill_[dg.id] = eng_.outline_holes(csg::outline_cut(band, outline, top_, ""));
-        parts.push_back(csg::outline_cut(band, outline, top_,
-                                         "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
-                                             (fill_[dg.id].empty() ? "" : ", holes filled (decided at g = " +
-                                                                                 fmt_len(d_.print.g) + ")"),
-                                         fill_[dg.id]));
+        // One node per component, shared by all its ancestors: the engine evaluates it once.
+        NodeP& cut = outline_cut_[dg.id];
+        if (!cut) {
+          const auto fill = eng_.outline_holes(csg::outline_cut(band, outline, top_, ""));
+          cut = csg::outline_cut(band, outline, top_,
+                                 "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
+                                     (fill.empty() ? "" : ", holes filled (decided at g = " + fmt_len(d_.print.g) + ")"),
+                                 fill);
+        }
+        parts.push_back(cut);
         s.planar = false;
         continue;
       }
