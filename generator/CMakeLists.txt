@@ -22,6 +22,7 @@ add_library(popup90_core STATIC
   src/pipeline.cpp
   src/prototype_layout.cpp
   src/scad_emitter.cpp
+  src/svg.cpp
   src/target_mesh.cpp
   ${RES_OUT})
 target_include_directories(popup90_core PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/resources)

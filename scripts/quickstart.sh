@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quick start on a fresh Debian 12 machine (as root): install the dependencies, build popup90,
-# make the example targets, and turn the bunny example into its print STL, its parametric .scad
-# and PNG previews in out/bunny/.
+# make the example targets, and turn the bunny example into its print STL, its parametric .scad,
+# its flat pattern (SVG) and PNG previews in out/bunny/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -19,4 +19,4 @@ printf 'import("%s.stl");\n' "$example" > "$dir/.print_preview.scad"
 xvfb-run -a openscad -q -o "$dir/$example.print.png" --imgsize 1200,900 --viewall --autocenter \
   --camera=0,0,0,35,0,15,0 "$dir/.print_preview.scad"
 rm -f "$dir/.print_preview.scad"
-echo "quickstart: $dir/$example.stl (print it flat), $dir/$example.scad (open it in OpenSCAD), $dir/$example.png, $dir/$example.print.png"
+echo "quickstart: $dir/$example.stl (print it flat), $dir/$example.scad (open it in OpenSCAD), $dir/$example.svg (flat pattern), $dir/$example.png, $dir/$example.print.png"

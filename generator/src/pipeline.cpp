@@ -14,6 +14,7 @@
 #include "popup90/native_engine.hpp"
 #include "popup90/openscad_runner.hpp"
 #include "popup90/scad_emitter.hpp"
+#include "popup90/svg.hpp"
 
 namespace popup90 {
 
@@ -113,7 +114,7 @@ std::string generate(const Prepared& p, const GenerateOptions& o) {
 namespace {
 
 // Print solids must be one closed manifold on the bed; written only then.
-void validate_and_write(const RenderOptions& o, const Mesh& computed, RenderResult& r) {
+void validate_and_write(const Prepared& p, const RenderOptions& o, const Mesh& computed, RenderResult& r) {
   const Mesh mesh = as_stored(computed);
   r.report = analyze(mesh);
   if (mesh.triangles.empty()) throw Error(o.stl_path + ": the " + r.engine + " engine produced an empty mesh");
@@ -125,6 +126,10 @@ void validate_and_write(const RenderOptions& o, const Mesh& computed, RenderResu
       throw Error(o.stl_path + ": the print solid does not sit on the bed (z min = " + fmt_len(r.report.bbox.min.z) + ")");
   }
   write_stl_binary(o.stl_path, mesh);  // exactly what was validated
+  if (o.part == "print") {
+    r.svg_path = (fs::path(o.stl_path).parent_path() / (fs::path(o.stl_path).stem().string() + ".svg")).string();
+    write_file_atomic(r.svg_path, flat_pattern_svg(p.kin, p.design.print, mesh));
+  }
 }
 
 void render_native(const Prepared& p, const RenderOptions& o, RenderResult& r) {
@@ -154,10 +159,10 @@ void render_native(const Prepared& p, const RenderOptions& o, RenderResult& r) {
   });
   if (tty) std::fprintf(stderr, "\r\033[K");
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  validate_and_write(o, mesh, r);
+  validate_and_write(p, o, mesh, r);
 }
 
-void render_openscad(const RenderOptions& o, RenderResult& r) {
+void render_openscad(const Prepared& p, const RenderOptions& o, RenderResult& r) {
   const fs::path stl(o.stl_path);
   const std::string dir = stl.parent_path().empty() ? "." : stl.parent_path().string();
   const Openscad os = o.engine == "wasm" ? find_openscad_wasm() : find_openscad(o.openscad);
@@ -190,7 +195,7 @@ void render_openscad(const RenderOptions& o, RenderResult& r) {
     fail(std::string("openscad wrote an unreadable STL: ") + e.what());
   }
   std::remove(tmp.c_str());
-  validate_and_write(o, mesh, r);
+  validate_and_write(p, o, mesh, r);
 }
 
 }  // namespace
@@ -206,7 +211,7 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
   r.engine = o.engine;
   r.scad_path = generate(p, {dir, o.standalone, o.force});
   if (o.engine == "native") render_native(p, o, r);
-  else render_openscad(o, r);  // the openscad CLI or openscad-wasm
+  else render_openscad(p, o, r);  // the openscad CLI or openscad-wasm
   return r;
 }
 

@@ -30,6 +30,30 @@ void render_example(const std::string& name) {
   const Prepared prep = prepare(example(name));
   const PrintParams p = prep.design.print;
   const Mesh m = read_stl(stl);
+  // The flat pattern beside it: to scale, one mountain fold per component, a valley per hinge piece.
+  {
+    std::ifstream in(out / (name + ".svg"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string svg = ss.str();
+    auto count = [&](const std::string& what) {
+      size_t n = 0;
+      for (size_t at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
+      return n;
+    };
+    const Rect card = prep.kin.card();
+    char size[96];
+    std::snprintf(size, sizeof size, "width=\"%.3fmm\" height=\"%.3fmm\"", card.width(), card.length());
+    CHECK(svg.find(size) != std::string::npos);
+    size_t valleys = hinge_pieces(prep.kin, p, 0, PatchKind::vertical).size();
+    for (const auto& g : prep.kin.components())
+      if (g.id != 0)
+        valleys += hinge_pieces(prep.kin, p, g.id, PatchKind::vertical).size() +
+                   hinge_pieces(prep.kin, p, g.id, PatchKind::horizontal).size();
+    CHECK(count("class=\"mountain\"") == prep.design.components.size());
+    CHECK(count("class=\"valley\"") == valleys);
+    CHECK(count("class=\"cut\"") >= 1 + prep.design.components.size());  // the card and the gaps around every component
+  }
   const MeshReport r = analyze(m);
   INFO(r.summary());
   CHECK(r.closed_manifold());

@@ -53,6 +53,7 @@ struct RenderOptions {
 struct RenderResult {
   std::string engine;
   std::string scad_path;
+  std::string svg_path;  // the flat pattern (print part)
   std::string openscad_version;
   double seconds = 0;  // the engine's time
   MeshReport report;
