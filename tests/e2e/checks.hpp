@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 
 #include "popup90/constraints.hpp"
+#include "popup90/files.hpp"
 #include "popup90/mesh.hpp"
 #include "popup90/openscad_runner.hpp"
 #include "popup90/pipeline.hpp"
@@ -27,10 +28,17 @@ struct Cmd {
 inline Cmd run(const std::string& cmd) {
   const std::string log = "e2e_cmd.log";
   const int st = std::system((cmd + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, read_text_file(log)};
+}
+
+// `popup90 generate ARGS -o FOLDER` into a fresh folder (relative to the working directory).
+inline std::filesystem::path generate_into(const std::string& folder, const std::string& args) {
+  const std::filesystem::path out = std::filesystem::absolute(folder);
+  std::filesystem::remove_all(out);
+  const Cmd c = run(std::string(POPUP90_BIN) + " generate " + args + " -o " + out.string());
+  INFO(c.out);
+  REQUIRE(c.rc == 0);
+  return out;
 }
 
 inline std::string example(const std::string& name) { return std::string(POPUP90_SOURCE_DIR) + "/examples/" + name + "/" + name + ".popup.json"; }

@@ -32,10 +32,7 @@ void render_example(const std::string& name) {
   const Mesh m = read_stl(stl);
   // The flat pattern beside it: to scale, one mountain fold per component, a valley per hinge piece.
   {
-    std::ifstream in(out / (name + ".svg"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string svg = ss.str();
+    const std::string svg = read_text_file((out / (name + ".svg")).string());
     auto count = [&](const std::string& what) {
       size_t n = 0;
       for (size_t at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
@@ -123,11 +120,7 @@ TEST_CASE("render siblings") { render_example("siblings"); }
 TEST_CASE("render tree") { render_example("tree"); }
 
 TEST_CASE("a standalone file renders the same solid without the library beside it") {
-  const fs::path out = fs::absolute("e2e_out") / "standalone";
-  fs::remove_all(out);
-  const Cmd c = run(std::string(POPUP90_BIN) + " generate --standalone " + example("tree") + " -o " + out.string());
-  INFO(c.out);
-  REQUIRE(c.rc == 0);
+  const fs::path out = generate_into("e2e_out/standalone", "--standalone " + example("tree"));
   CHECK(!fs::exists(out / "popup90.scad"));
   const Mesh m = openscad_render((out / "tree.scad").string(), (out / "tree.stl").string(), {});
   const Prepared prep = prepare(example("tree"));
