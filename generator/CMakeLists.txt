@@ -20,6 +20,7 @@ add_library(popup90_core STATIC
   src/native_engine.cpp
   src/openscad_runner.cpp
   src/pipeline.cpp
+  src/projection.cpp
   src/prototype_layout.cpp
   src/scad_emitter.cpp
   src/svg.cpp

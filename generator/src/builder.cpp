@@ -308,16 +308,21 @@ class Builder {
   std::string split_reason(const csg::PatchSolid& s) {
     const auto pieces = eng_.eval(s.body).components();
     if (pieces.size() <= 1) return "";
-    const ComponentGeometry& cg = k_.component(s.ref.component);
-    const bool vert = s.ref.kind == PatchKind::vertical;
-    const double yc = vert ? cg.Y_V : cg.Y_H;
     for (const Solid& piece : pieces) {
       const Box3 b = piece.bbox();
-      const bool at_concave = vert ? b.min.y <= yc + 1e-3 : b.max.y >= yc - 1e-3;
-      const bool at_convex = vert ? b.max.y >= cg.Y_C - 1e-3 : b.min.y <= cg.Y_C + 1e-3;
-      if (at_convex && !at_concave) return "the cut-outs of its children split it: a piece hangs on its convex fold only";
+      if (reaches(s.ref, b, false) && !reaches(s.ref, b, true))
+        return "the cut-outs of its children split it: a piece hangs on its convex fold only";
     }
     return "";
+  }
+
+  // Whether a piece (flat bounding box) of patch r reaches its concave end, or its convex end.
+  bool reaches(PatchRef r, const Box3& b, bool concave_end) const {
+    const ComponentGeometry& cg = k_.component(r.component);
+    const bool vert = r.kind == PatchKind::vertical;
+    const double y = concave_end ? (r.component == 0 ? 0.0 : vert ? cg.Y_V : cg.Y_H) : cg.Y_C;
+    // Vertical patches (and the wall) run toward +y from their concave end.
+    return vert == concave_end ? b.min.y <= y + 1e-3 : b.max.y >= y - 1e-3;
   }
 
   void assemble(csg::PatchSolid& s, bool final) {
@@ -378,17 +383,12 @@ class Builder {
     const Solid body = eng_.eval(s.body);
     const auto pieces = body.components();
     if (pieces.size() <= 1) return;
-    const bool vert = s.ref.kind == PatchKind::vertical;
-    const ComponentGeometry& cg = k_.component(s.ref.component);
-    const double yc = s.ref.component == 0 ? 0.0 : vert ? cg.Y_V : cg.Y_H;
-    const bool up = vert;  // vertical patches (and the wall) extend toward +y from their concave end
     std::vector<NodeP> parts{s.body};
     Solid kept;
     std::vector<Box3> islands;
     for (const Solid& piece : pieces) {
       const Box3 b = piece.bbox();
-      const bool hinged = up ? b.min.y <= yc + 1e-3 : b.max.y >= yc - 1e-3;
-      if (hinged) kept = eng_.unite(kept, piece);
+      if (reaches(s.ref, b, true)) kept = eng_.unite(kept, piece);
       else islands.push_back(b);
     }
     for (const Box3& b : islands) {

@@ -20,6 +20,7 @@
 #include <polyclipping/clipper.hpp>
 
 #include "popup90/error.hpp"
+#include "popup90/projection.hpp"
 
 namespace popup90 {
 
@@ -29,7 +30,7 @@ using P3 = EK::Point_3;
 using ESM = CGAL::Surface_mesh<P3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 using Poly2 = std::vector<std::array<double, 2>>;
-constexpr double kClip = 1e6;  // Clipper integer units per mm
+constexpr double kClip = kClipperUnitsPerMm;
 }  // namespace
 
 struct Solid::Impl {
@@ -82,16 +83,6 @@ ESM box_mesh(double x0, double x1, double y0, double y1, double z0, double z1) {
   return prism(rect, z0, z1, [](double u, double v, double w) { return P3(u, v, w); });
 }
 
-double signed_area(const Poly2& p) {
-  double a = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const auto& q = p[i];
-    const auto& r = p[(i + 1) % p.size()];
-    a += q[0] * r[1] - r[0] * q[1];
-  }
-  return a / 2;
-}
-
 ClipperLib::Path to_path(const Poly2& p) {
   ClipperLib::Path r;
   for (const auto& q : p) r.emplace_back(std::llround(q[0] * kClip), std::llround(q[1] * kClip));
@@ -101,23 +92,6 @@ Poly2 from_path(const ClipperLib::Path& p) {
   Poly2 r;
   for (const auto& q : p) r.push_back({q.X / kClip, q.Y / kClip});
   return r;
-}
-
-// Projection onto z = 0 of a closed solid: the union of its upward-facing triangles.
-ClipperLib::Paths project(const ESM& m) {
-  ClipperLib::Clipper c;
-  for (auto f : m.faces()) {
-    Poly2 tri;
-    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) {
-      const P3& p = m.point(v);
-      tri.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
-    }
-    if (signed_area(tri) <= 0) continue;
-    c.AddPath(to_path(tri), ClipperLib::ptSubject, true);
-  }
-  ClipperLib::Paths out;
-  c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  return out;
 }
 
 Box3 bbox_of(const ESM& m) {
@@ -191,7 +165,6 @@ NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, 
 }
 NativeEngine::~NativeEngine() = default;
 void NativeEngine::rebind(const csg::Program& prog) { st_->prog = &prog; }
-const PrintParams& NativeEngine::params() const { return st_->params; }
 
 namespace {
 enum class Bool { unite, intersect, subtract };
@@ -255,7 +228,8 @@ Solid NativeEngine::box(const Box3& b) const {
 ClipperLib::Paths NativeEngine::outline_rings(const csg::Node& n) {
   const PrintParams& p = st_->params;
   ClipperLib::Clipper proj;
-  for (const auto& k : n.kids) proj.AddPaths(project(eval(k).impl().m), ClipperLib::ptSubject, true);
+  for (const auto& k : n.kids)
+    for (const Ring& ring : project_up(eval(k).mesh())) proj.AddPath(to_path(ring), ClipperLib::ptSubject, true);
   ClipperLib::Paths outline, grown, kept;
   proj.Execute(ClipperLib::ctUnion, outline, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);

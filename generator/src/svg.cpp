@@ -1,16 +1,13 @@
 #include "popup90/svg.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include <polyclipping/clipper.hpp>
+#include "popup90/projection.hpp"
 
 namespace popup90 {
 
 namespace {
-
-constexpr double kScale = 1e5;  // Clipper units per mm
 
 std::string num(double v) {
   char b[32];
@@ -22,18 +19,8 @@ std::string num(double v) {
 
 std::string flat_pattern_svg(const Kinematics& k, const PrintParams& p, const Mesh& print) {
   const Rect card = k.card();
-  // Material seen from above: the union of the upward faces of the print.
-  ClipperLib::Clipper c;
-  for (const auto& t : print.triangles) {
-    const Vec3 &a = print.vertices[t[0]], &b = print.vertices[t[1]], &d = print.vertices[t[2]];
-    if ((b.x - a.x) * (d.y - a.y) - (d.x - a.x) * (b.y - a.y) <= 0) continue;
-    ClipperLib::Path tri;
-    for (const Vec3* v : {&a, &b, &d}) tri.emplace_back(std::llround(v->x * kScale), std::llround(v->y * kScale));
-    c.AddPath(tri, ClipperLib::ptSubject, true);
-  }
-  ClipperLib::Paths material;
-  c.Execute(ClipperLib::ctUnion, material, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  ClipperLib::CleanPolygons(material, 0.001 * kScale);
+  // Material seen from above.
+  const std::vector<Ring> material = project_up(print, 0.001);
 
   // SVG y runs down: flip the unfolded coordinate so the wall is at the top, as on the bed.
   const double W = card.width(), H = card.length();
@@ -48,7 +35,7 @@ std::string flat_pattern_svg(const Kinematics& k, const PrintParams& p, const Me
   for (const auto& ring : material) {
     o << "    <path class=\"cut\" d=\"";
     for (size_t i = 0; i < ring.size(); ++i)
-      o << (i ? " L " : "M ") << X(ring[i].X / kScale) << " " << Y(ring[i].Y / kScale);
+      o << (i ? " L " : "M ") << X(ring[i][0]) << " " << Y(ring[i][1]);
     o << " Z\"/>\n";
   }
   o << "  </g>\n";

@@ -41,7 +41,6 @@ class NativeEngine {
   ~NativeEngine();
   // Points the engine at the same program after it moved (results stay cached by node).
   void rebind(const csg::Program& prog);
-  const PrintParams& params() const;
 
   Solid eval(const csg::NodeP& n);          // modules (call nodes) are evaluated once
   Solid eval_patch(size_t i);               // program.patches[i].body

@@ -45,7 +45,8 @@ struct RenderOptions {
   std::string openscad;  // explicit binary, or "" for PATH
   std::string part = "print";
   double theta = 90;
-  std::vector<std::string> defines;  // passed to openscad as -D
+  std::vector<std::string> defines;  // passed to openscad as -D; print parameters among them must
+                                     // also be given to prepare(), whose geometry the native engine renders
   bool standalone = false;
   bool force = false;
   bool progress = true;

@@ -1,0 +1,19 @@
+// The shadow of a closed mesh on z = 0, shared by the outline cut-outs and the flat pattern.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "popup90/mesh.hpp"
+
+namespace popup90 {
+
+using Ring = std::vector<std::array<double, 2>>;
+
+// Union of the mesh's upward-facing triangles projected onto z = 0 (for a closed solid that is its
+// whole shadow), computed with Clipper on a 1e-6 mm grid: outer rings counter-clockwise, holes
+// clockwise. Points closer than `clean` mm to their neighbours are dropped.
+std::vector<Ring> project_up(const Mesh& m, double clean = 0);
+
+constexpr double kClipperUnitsPerMm = 1e6;
+
+}  // namespace popup90
