@@ -113,9 +113,12 @@ class Builder {
       if (s.ref.component != 0 && trimmed_[s.module] && s.body) remove_islands(s);
       else assemble(s, true);
     }
-    // Trimmings of patches that fell back are used by nothing.
+    // Trimmings of patches that fell back are used by nothing, nor is the relief of a trimmed
+    // patch (its sweep meets the target in the patch's one intersection).
     std::erase_if(prog_.modules, [&](const csg::Module& m) {
-      return m.name.rfind("trimmed_", 0) == 0 && !trimmed_["patch_" + m.name.substr(8)];
+      if (m.name.rfind("trimmed_", 0) == 0) return !trimmed_["patch_" + m.name.substr(8)];
+      if (m.name.rfind("relief_", 0) == 0) return trimmed_["patch_" + m.name.substr(7)];
+      return false;
     });
     return std::move(prog_);
   }
@@ -135,6 +138,11 @@ class Builder {
   double top_ = 1;
   std::map<std::string, bool> trimmed_;           // module name -> trimmed (else rectangle)
   std::map<std::string, NodeP> relief_;           // patch module -> relief node (90° frame)
+  std::map<std::string, NodeP> sweep_;            // patch module -> its relief region before the target
+  struct Trim {
+    NodeP slab90, webs;                           // bare slab and hinge webs, 90° frame
+  };
+  std::map<std::string, Trim> trim_;              // patch module -> what its trimming is made of
   std::map<int, std::vector<NodeP>> outline_;     // component -> its flat solids for outline cuts
   std::map<int, NodeP> outline_cut_;             // component -> its outline cut-out (with filled holes)
 
@@ -190,7 +198,8 @@ class Builder {
     // lips instead: trimmed independently, two patches would meet along slivers of the target.
     csg::Slab bare = s.slab;
     bare.lip = {0, 0};
-    const NodeP cut = csg::intersect({csg::to_folded(s.ref.kind, s.pivot, csg::slab_node(bare)), csg::target_node()});
+    const NodeP slab90 = csg::to_folded(s.ref.kind, s.pivot, csg::slab_node(bare));
+    const NodeP cut = csg::intersect({slab90, csg::target_node()});
     const double dir = vert ? 1 : -1, yc = vert ? cg.Y_V : cg.Y_H;
     const Expr Tf0 = Expr::of(csg::T_f, -1.0);
     auto web = [&](Expr ya, Expr yb, const char* what) {
@@ -202,6 +211,7 @@ class Builder {
                     web(Expr(cg.Y_C) - (g_f * 0.5 + kEps) * dir, cg.Y_C + kEps * dir, "convex hinge web, full width")}));
     prog_.modules.push_back({name, "Outline trimming of " + ref_name(s.ref) + ": its slab at 90° intersected with the target; hinge webs kept whole.",
                              csg::unite({cut, webs})});
+    trim_[s.module] = {slab90, webs};
     const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, cut));
     const PrintParams& p = d_.print;
     std::string why;
@@ -275,17 +285,19 @@ class Builder {
     if (region.z1.eval(p) <= region.z0.eval(p) || region.y1.eval(p) <= region.y0.eval(p)) return;
     std::vector<NodeP> parts{csg::box_node(region, what)};
     parts.insert(parts.end(), blocks.begin(), blocks.end());
-    const NodeP reg = parts.size() == 1 ? parts[0] : csg::subtract(parts);
-    const std::string name = "relief_" + short_name(r);
-    prog_.modules.push_back({name, "Relief of " + ref_name(r) + ": its sweep region minus the blocks of the components before it, within the target.",
-                             csg::intersect({reg, csg::target_node()})});
+    const std::string name = "relief_" + short_name(r), sweep = "sweep_" + short_name(r);
+    prog_.modules.push_back({sweep, "Sweep region of " + ref_name(r) + " minus the blocks of the components before it.",
+                             parts.size() == 1 ? parts[0] : csg::subtract(parts)});
+    prog_.modules.push_back({name, "Relief of " + ref_name(r) + ": its sweep region within the target.",
+                             csg::intersect({csg::call(sweep), csg::target_node()})});
     const Solid relief = eng_.eval(csg::call(name));
     if (relief.empty()) {
-      prog_.modules.pop_back();
+      prog_.modules.resize(prog_.modules.size() - 2);
       return;
     }
     prog_.stats.relief_volume += relief.volume();
     relief_["patch_" + short_name(r)] = csg::call(name);
+    sweep_["patch_" + short_name(r)] = csg::call(sweep);
   }
 
   // Flat solids whose outline component `id` cuts out of its ancestors (empty: both patches
@@ -332,13 +344,21 @@ class Builder {
     const bool trimmed = trimmed_.count(s.module) && trimmed_.at(s.module);
     const auto rel = relief_.find(s.module);
     // Trimmed slab and relief are made at 90° and laid flat together; a rectangle slab is flat already.
-    std::vector<NodeP> at90;
-    if (trimmed) at90.push_back(csg::call("trimmed_" + short_name(s.ref)));
-    if (rel != relief_.end()) at90.push_back(rel->second);
-    if (at90.empty()) {
+    // Trimmed with relief: slab and sweep meet the target in one intersection ((A ∪ B) ∩ T, not
+    // (A ∩ T) ∪ (B ∩ T), whose union would run along shared pieces of the target's surface).
+    NodeP at90;
+    if (trimmed && rel != relief_.end()) {
+      const Trim& t = trim_.at(s.module);
+      at90 = csg::unite({csg::intersect({csg::unite({t.slab90, sweep_.at(s.module)}), csg::target_node()}), t.webs});
+    } else if (trimmed) {
+      at90 = csg::call("trimmed_" + short_name(s.ref));
+    } else if (rel != relief_.end()) {
+      at90 = rel->second;
+    }
+    if (!at90) {
       parts.push_back(csg::slab_node(s.slab));
     } else {
-      const NodeP laid = csg::to_flat(s.ref.kind, s.pivot, at90.size() == 1 ? at90[0] : csg::unite(at90));
+      const NodeP laid = csg::to_flat(s.ref.kind, s.pivot, at90);
       parts.push_back(trimmed ? laid : csg::unite({csg::slab_node(s.slab), laid}));
       s.planar = false;
     }

@@ -3,6 +3,7 @@
 // webs are resolved exactly; coordinates are rounded to double only when a mesh leaves.
 #include "popup90/native_engine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -146,26 +147,6 @@ std::vector<Solid> Solid::components() const {
   return out;
 }
 
-struct NativeEngine::State {
-  const csg::Program* prog;
-  PrintParams params;
-  ESM target;
-  bool has_target = false;
-  std::map<std::string, Solid> modules;
-  std::map<const csg::Node*, std::pair<csg::NodeP, Solid>> cache;  // holds the node: its address stays unique
-};
-
-NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target)
-    : st_(new State{&prog, params, {}, target != nullptr, {}, {}}) {
-  if (target) {
-    std::vector<ESM::Vertex_index> vs;
-    for (const auto& v : target->vertices) vs.push_back(st_->target.add_vertex(P3(v.x, v.y, v.z)));
-    for (const auto& t : target->triangles) st_->target.add_face(vs[t[0]], vs[t[1]], vs[t[2]]);
-  }
-}
-NativeEngine::~NativeEngine() = default;
-void NativeEngine::rebind(const csg::Program& prog) { st_->prog = &prog; }
-
 namespace {
 enum class Bool { unite, intersect, subtract };
 
@@ -183,6 +164,9 @@ ESM boolean(const ESM& a, const ESM& b, Bool op) {
   if (!CGAL::do_overlap(ba, bb)) {
     if (op == Bool::intersect) return ESM();
     if (op == Bool::subtract) return a;
+    ESM both = a;  // apart: the union is both meshes side by side
+    both.join(b);
+    return both;
   }
   ESM A = a, B = b, out;
   bool ok = false;
@@ -195,6 +179,45 @@ ESM boolean(const ESM& a, const ESM& b, Bool op) {
   return out;
 }
 
+}  // namespace
+
+struct NativeEngine::State {
+  const csg::Program* prog;
+  PrintParams params;
+  ESM target;
+  bool has_target = false;
+  std::map<std::string, Solid> modules;
+  std::map<const csg::Node*, std::pair<csg::NodeP, Solid>> cache;  // holds the node: its address stays unique
+  std::map<std::pair<double, double>, ESM> crops;                   // x range -> target within it
+
+  // The target cut to an x range around `b` (all of it when the range is most of it). Every
+  // region a patch meets the target in lies within its component's x range, so X ∩ target =
+  // X ∩ crop exactly, and one crop serves all of a component's patches and sweeps: the full
+  // target is corefined once per component instead of once per region.
+  const ESM& target_around(const CGAL::Bbox_3& b) {
+    const CGAL::Bbox_3 t = PMP::bbox(target);
+    // Margins off the 1/4096 mm design grid, so crop planes meet no design face.
+    const double lo = std::floor(b.xmin()) - 1 - 1.0 / 1024, hi = std::ceil(b.xmax()) + 1 + 1.0 / 1024;
+    if (hi - lo > 0.6 * (t.xmax() - t.xmin())) return target;
+    auto [it, fresh] = crops.try_emplace({lo, hi});
+    if (fresh)
+      it->second = boolean(target, box_mesh(lo, hi, t.ymin() - 1, t.ymax() + 1, t.zmin() - 1, t.zmax() + 1), Bool::intersect);
+    return it->second;
+  }
+};
+
+NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target)
+    : st_(new State{&prog, params, {}, target != nullptr, {}, {}}) {
+  if (target) {
+    std::vector<ESM::Vertex_index> vs;
+    for (const auto& v : target->vertices) vs.push_back(st_->target.add_vertex(P3(v.x, v.y, v.z)));
+    for (const auto& t : target->triangles) st_->target.add_face(vs[t[0]], vs[t[1]], vs[t[2]]);
+  }
+}
+NativeEngine::~NativeEngine() = default;
+void NativeEngine::rebind(const csg::Program& prog) { st_->prog = &prog; }
+
+namespace {
 // Exact pose: flat <-> 90°. All arithmetic on exact numbers, so to_flat(to_folded(p)) == p and
 // the same 90° point reached through two patches lands on the same flat point.
 EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_folded) {
@@ -276,8 +299,20 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
   const PrintParams& p = st_->params;
   ESM r;
   switch (n.op) {
-    case Op::unite:
     case Op::intersect:
+      if (st_->has_target && std::any_of(n.kids.begin(), n.kids.end(), [](const csg::NodeP& k) { return k->op == Op::target; })) {
+        bool first = true;
+        for (const auto& k : n.kids) {
+          if (k->op == Op::target) continue;
+          const ESM& m = eval(k).impl().m;
+          r = first ? m : boolean(r, m, Bool::intersect);
+          first = false;
+        }
+        if (r.number_of_faces() > 0) r = boolean(r, st_->target_around(PMP::bbox(r)), Bool::intersect);
+        break;
+      }
+      [[fallthrough]];
+    case Op::unite:
     case Op::subtract: {
       const Bool op = n.op == Op::unite ? Bool::unite : n.op == Op::intersect ? Bool::intersect : Bool::subtract;
       bool first = true;
@@ -328,12 +363,59 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
 
 Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog->patches.at(i).body); }
 
+namespace {
+// A patch body as (positive part) − cuts.
+void split_body(const csg::NodeP& n, csg::NodeP& pos, std::vector<csg::NodeP>& cuts) {
+  if (n->op == csg::Node::Op::subtract && n->kids.size() > 1) {
+    split_body(n->kids[0], pos, cuts);
+    cuts.insert(cuts.end(), n->kids.begin() + 1, n->kids.end());
+  } else {
+    pos = n;
+  }
+}
+
+// Both patches of a component, united: (A − Ca) ∪ (B − Cb) = (A ∪ B) − Ca − Cb when no cut of one
+// meets the other's positive part (most cuts are shared: the cut-outs of their descendants).
+// Uniting the plain parts first keeps the hinge overlap free of the cut-outs' coincident walls,
+// whose corefinement dominated the print.
+ESM component_body(NativeEngine& e, const csg::PatchSolid& a, const csg::PatchSolid& b) {
+  csg::NodeP pa, pb;
+  std::vector<csg::NodeP> ca, cb;
+  split_body(a.body, pa, ca);
+  split_body(b.body, pb, cb);
+  const Solid A = e.eval(pa), B = e.eval(pb);
+  auto has = [](const std::vector<csg::NodeP>& v, const csg::NodeP& c) { return std::find(v.begin(), v.end(), c) != v.end(); };
+  auto apart = [&](const std::vector<csg::NodeP>& cuts, const std::vector<csg::NodeP>& others, const Solid& other) {
+    if (other.empty()) return true;
+    const CGAL::Bbox_3 bo = PMP::bbox(other.impl().m);
+    for (const auto& c : cuts) {
+      if (has(others, c)) continue;
+      const Solid m = e.eval(c);
+      if (!m.empty() && CGAL::do_overlap(PMP::bbox(m.impl().m), bo)) return false;
+    }
+    return true;
+  };
+  if (!apart(ca, cb, B) || !apart(cb, ca, A)) return boolean(e.eval(a.body).impl().m, e.eval(b.body).impl().m, Bool::unite);
+  ESM r = boolean(A.impl().m, B.impl().m, Bool::unite);
+  for (const auto& c : ca) r = boolean(r, e.eval(c).impl().m, Bool::subtract);
+  for (const auto& c : cb)
+    if (!has(ca, c)) r = boolean(r, e.eval(c).impl().m, Bool::subtract);
+  return r;
+}
+}  // namespace
+
 Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
-  const size_t n = st_->prog->patches.size();
+  const auto& patches = st_->prog->patches;
+  const size_t n = patches.size();
   std::vector<ESM> parts;
   for (size_t i = 0; i < n; ++i) {
     if (progress) progress(i, n);
-    parts.push_back(eval_patch(i).impl().m);
+    if (i + 1 < n && patches[i + 1].ref.component == patches[i].ref.component) {
+      parts.push_back(component_body(*this, patches[i], patches[i + 1]));
+      if (progress) progress(++i, n);
+    } else {
+      parts.push_back(eval_patch(i).impl().m);
+    }
   }
   if (progress) progress(n, n);
   // Balanced union: neighbours in the patch order are mostly neighbours on the card, and no

@@ -1,20 +1,57 @@
 #include "popup90/projection.hpp"
 
 #include <cmath>
+#include <unordered_map>
 
 #include <polyclipping/clipper.hpp>
 
 namespace popup90 {
 
+namespace {
+uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+}  // namespace
+
 std::vector<Ring> project_up(const Mesh& m, double clean) {
-  ClipperLib::Clipper c;
+  // The upward-facing triangles form surface patches; the winding number of a patch's projected
+  // boundary at a point counts the sheets above it (all positive), so the non-zero union of the
+  // boundary loops is the shadow. Far fewer edges for Clipper than one path per triangle.
+  std::unordered_map<uint64_t, int> edges;  // directed boundary edges, multiplicity
   for (const auto& t : m.triangles) {
     const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &d = m.vertices[t[2]];
     if ((b.x - a.x) * (d.y - a.y) - (d.x - a.x) * (b.y - a.y) <= 0) continue;  // faces down or sideways
-    ClipperLib::Path tri;
-    for (const Vec3* v : {&a, &b, &d})
-      tri.emplace_back(std::llround(v->x * kClipperUnitsPerMm), std::llround(v->y * kClipperUnitsPerMm));
-    c.AddPath(tri, ClipperLib::ptSubject, true);
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t u = t[i], v = t[(i + 1) % 3];
+      if (u == v) continue;
+      auto rev = edges.find(key(v, u));
+      if (rev != edges.end() && rev->second > 0) {
+        if (--rev->second == 0) edges.erase(rev);  // shared by two up-facing triangles: inside
+      } else {
+        ++edges[key(u, v)];
+      }
+    }
+  }
+  std::unordered_multimap<uint32_t, uint32_t> out_of;  // vertex -> end of a boundary edge from it
+  for (const auto& [k, n] : edges)
+    for (int i = 0; i < n; ++i) out_of.emplace(uint32_t(k >> 32), uint32_t(k & 0xffffffffu));
+  ClipperLib::Clipper c;
+  auto grid = [&](uint32_t v) {
+    return ClipperLib::IntPoint(std::llround(m.vertices[v].x * kClipperUnitsPerMm), std::llround(m.vertices[v].y * kClipperUnitsPerMm));
+  };
+  // Every vertex has as many boundary edges in as out: walking from any edge returns to its start.
+  while (!out_of.empty()) {
+    auto it = out_of.begin();
+    const uint32_t start = it->first;
+    ClipperLib::Path loop{grid(start)};
+    uint32_t at = it->second;
+    out_of.erase(it);
+    while (at != start) {
+      loop.push_back(grid(at));
+      auto nx = out_of.find(at);
+      if (nx == out_of.end()) break;  // not closed (an open mesh): keep what was walked
+      at = nx->second;
+      out_of.erase(nx);
+    }
+    if (loop.size() >= 3) c.AddPath(loop, ClipperLib::ptSubject, true);
   }
   ClipperLib::Paths out;
   c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
