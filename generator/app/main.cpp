@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -28,6 +30,14 @@ int report_violations(const Prepared& p, bool allow_invalid) {
   std::fprintf(stderr, "popup90: %zu constraint violation%s; fix the design (or pass --allow-invalid)\n",
                p.violations.size(), p.violations.size() == 1 ? "" : "s");
   return kViolations;
+}
+
+// The prepared design lives until the process ends: its exact meshes take longer to free one by
+// one than the exit takes to release them all. (Reachable through the static: not a leak.)
+Prepared& kept(Prepared&& p) {
+  static std::vector<std::unique_ptr<Prepared>>* all = new std::vector<std::unique_ptr<Prepared>>;
+  all->push_back(std::make_unique<Prepared>(std::move(p)));
+  return *all->back();
 }
 
 std::map<std::string, double> overrides_of(const std::vector<std::string>& defines) {
@@ -96,7 +106,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*check) {
-      const Prepared p = prepare(design, overrides_of(defines));
+      const Prepared p = prepare(design, overrides_of(defines), false, Upto::checks);
       if (int rc = report_violations(p, false)) return rc;
       const size_t n = p.design.components.size();
       std::printf("%s: %zu component%s, all constraints hold (T %s, g %s, nozzle %s)\n", design.c_str(), n,
@@ -105,15 +115,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*gen) {
-      Prepared p = prepare(design, overrides_of(defines), true);
+      Prepared& p = kept(prepare(design, overrides_of(defines), false, Upto::checks));
       if (int rc = report_violations(p, allow_invalid)) return rc;
+      build(p, true);
       const std::string scad = generate(p, {out, standalone, force});
       std::printf("wrote %s\n", scad.c_str());
       return 0;
     }
     if (*ren) {
-      const Prepared p = prepare(design, overrides_of(defines), !quiet);
-      if (int rc = report_violations(p, allow_invalid)) return rc;
       RenderOptions o;
       o.stl_path = out;
       o.openscad = openscad;
@@ -126,6 +135,10 @@ int main(int argc, char** argv) {
       o.standalone = standalone;
       o.force = force;
       o.progress = !quiet;
+      check_options(o);
+      Prepared& p = kept(prepare(design, overrides_of(defines), false, Upto::checks));
+      if (int rc = report_violations(p, allow_invalid)) return rc;
+      build(p, !quiet);
       const RenderResult r = render(p, o);
       if (p.target) {
         const auto& st = p.program.stats;

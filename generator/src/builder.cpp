@@ -76,6 +76,10 @@ class Builder {
     for (const PatchRef& r : refs) prog_.patches.push_back(base_solid(r));
     prog_.stats.patches = static_cast<int>(refs.size()) - 2;
     if (target_) {
+      std::vector<std::pair<double, double>> ranges;
+      for (const auto& c : k_.components())
+        if (c.id != 0) ranges.emplace_back(c.x0, c.x1);
+      eng_.plan_target_crops(ranges);
       for (size_t i = 2; i < prog_.patches.size(); ++i) {
         tell("trimming patch " + std::to_string(i - 1) + " of " + std::to_string(prog_.patches.size() - 2));
         trim(prog_.patches[i]);

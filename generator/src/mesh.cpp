@@ -159,27 +159,37 @@ MeshReport analyze(const Mesh& m) {
     r.bbox.min = r.bbox.max = m.vertices[0];
     for (const auto& v : m.vertices) r.bbox.min = glm::min(r.bbox.min, v), r.bbox.max = glm::max(r.bbox.max, v);
   }
-  // Directed edge uses.
-  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  // Directed edge uses, as sorted keys (a map per edge is slow on large meshes).
+  std::vector<uint64_t> directed;
+  directed.reserve(3 * m.triangles.size());
   std::vector<uint32_t> parent(m.vertices.size());
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
+  auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; };
   for (const auto& t : m.triangles) {
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { r.degenerate_triangles++; continue; }
     const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
     r.volume += glm::dot(a, glm::cross(b, c)) / 6.0;
     for (int k = 0; k < 3; ++k) {
-      directed[{t[k], t[(k + 1) % 3]}]++;
+      directed.push_back(key(t[k], t[(k + 1) % 3]));
       parent[find(t[k])] = find(t[(k + 1) % 3]);
     }
   }
-  for (const auto& [e, n] : directed) {
-    if (e.first > e.second && directed.count({e.second, e.first})) continue;  // counted from the other side
-    const auto rev = directed.find({e.second, e.first});
-    const int fwd = n, bwd = rev == directed.end() ? 0 : rev->second;
+  std::sort(directed.begin(), directed.end());
+  auto uses_of = [&](uint64_t k) {
+    const auto [lo, hi] = std::equal_range(directed.begin(), directed.end(), k);
+    return static_cast<int>(hi - lo);
+  };
+  for (size_t i = 0; i < directed.size();) {
+    size_t j = i;
+    while (j < directed.size() && directed[j] == directed[i]) ++j;
+    const uint32_t a = uint32_t(directed[i] >> 32), b = uint32_t(directed[i] & 0xffffffffu);
+    const int fwd = static_cast<int>(j - i), bwd = uses_of(key(b, a));
+    i = j;
+    if (a > b && bwd > 0) continue;  // counted from the other side
     const int uses = fwd + bwd;
     if (uses == 1) r.boundary_edges++;
     else if (uses > 2) r.nonmanifold_edges++;
@@ -189,19 +199,25 @@ MeshReport analyze(const Mesh& m) {
   std::vector<std::vector<uint32_t>> around(m.vertices.size());
   for (uint32_t i = 0; i < m.triangles.size(); ++i)
     for (uint32_t v : m.triangles[i]) around[v].push_back(i);
+  std::vector<int> p;
+  std::vector<std::pair<uint32_t, int>> by_other;  // other vertex -> first triangle seen with it
   for (uint32_t v = 0; v < around.size(); ++v) {
     const auto& ts = around[v];
     if (ts.empty()) continue;
     // Union triangles sharing an edge through v (i.e. another common vertex).
-    std::vector<int> p(ts.size());
+    p.resize(ts.size());
     std::iota(p.begin(), p.end(), 0);
-    std::function<int(int)> f = [&](int x) { return p[x] == x ? x : p[x] = f(p[x]); };
-    std::map<uint32_t, int> by_other;
+    auto f = [&](int x) {
+      while (p[x] != x) x = p[x] = p[p[x]];
+      return x;
+    };
+    by_other.clear();
     for (size_t i = 0; i < ts.size(); ++i)
       for (uint32_t o : m.triangles[ts[i]]) {
         if (o == v) continue;
-        auto [it, fresh] = by_other.emplace(o, static_cast<int>(i));
-        if (!fresh) p[f(static_cast<int>(i))] = f(it->second);
+        auto it = std::find_if(by_other.begin(), by_other.end(), [&](const auto& e) { return e.first == o; });
+        if (it == by_other.end()) by_other.emplace_back(o, static_cast<int>(i));
+        else p[f(static_cast<int>(i))] = f(it->second);
       }
     int fans = 0;
     for (size_t i = 0; i < ts.size(); ++i) fans += f(static_cast<int>(i)) == static_cast<int>(i);

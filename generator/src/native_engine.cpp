@@ -95,6 +95,21 @@ Poly2 from_path(const ClipperLib::Path& p) {
   return r;
 }
 
+// In double: an exact sum would force the exact value of every constructed point.
+double volume_of(const ESM& m) {
+  double v = 0;
+  for (auto f : m.faces()) {
+    std::array<Vec3, 3> q;
+    int k = 0;
+    for (auto u : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      const P3& p = m.point(u);
+      q[k++] = Vec3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    }
+    v += glm::dot(q[0], glm::cross(q[1], q[2])) / 6.0;
+  }
+  return v;
+}
+
 Box3 bbox_of(const ESM& m) {
   if (m.number_of_faces() == 0) return {};
   const CGAL::Bbox_3 b = PMP::bbox(m);
@@ -122,7 +137,7 @@ Mesh Solid::mesh() const {
 }
 
 Box3 Solid::bbox() const { return bbox_of(p_->m); }
-double Solid::volume() const { return empty() ? 0.0 : CGAL::to_double(PMP::volume(p_->m)); }
+double Solid::volume() const { return volume_of(p_->m); }
 
 std::vector<Solid> Solid::components() const {
   const ESM& m = p_->m;
@@ -192,17 +207,45 @@ struct NativeEngine::State {
 
   // The target cut to an x range around `b` (all of it when the range is most of it). Every
   // region a patch meets the target in lies within its component's x range, so X ∩ target =
-  // X ∩ crop exactly, and one crop serves all of a component's patches and sweeps: the full
-  // target is corefined once per component instead of once per region.
-  const ESM& target_around(const CGAL::Bbox_3& b) {
-    const CGAL::Bbox_3 t = PMP::bbox(target);
+  // X ∩ crop exactly, and one crop serves all of a component's patches and sweeps. Crops are cut
+  // from the smallest crop that holds them (see plan_crops), not from the whole target.
+  using Range = std::pair<double, double>;
+  static Range range_of(double xmin, double xmax) {
     // Margins off the 1/4096 mm design grid, so crop planes meet no design face.
-    const double lo = std::floor(b.xmin()) - 1 - 1.0 / 1024, hi = std::ceil(b.xmax()) + 1 + 1.0 / 1024;
-    if (hi - lo > 0.6 * (t.xmax() - t.xmin())) return target;
-    auto [it, fresh] = crops.try_emplace({lo, hi});
-    if (fresh)
-      it->second = boolean(target, box_mesh(lo, hi, t.ymin() - 1, t.ymax() + 1, t.zmin() - 1, t.zmax() + 1), Bool::intersect);
-    return it->second;
+    return {std::floor(xmin) - 1 - 1.0 / 1024, std::ceil(xmax) + 1 + 1.0 / 1024};
+  }
+  bool worth_cropping(const Range& r, const Range& within) const {
+    return r.second - r.first < 0.6 * (within.second - within.first);
+  }
+  Range target_range() const {
+    const CGAL::Bbox_3 t = PMP::bbox(target);
+    return {t.xmin(), t.xmax()};
+  }
+  const ESM& crop(const Range& r) {
+    if (auto it = crops.find(r); it != crops.end()) return it->second;
+    const ESM* src = &target;
+    double best = 1e300;
+    for (const auto& [k, m] : crops)
+      if (k.first <= r.first && k.second >= r.second && k.second - k.first < best) src = &m, best = k.second - k.first;
+    const CGAL::Bbox_3 t = PMP::bbox(*src);
+    ESM m = boolean(*src, box_mesh(r.first, r.second, t.ymin() - 1, t.ymax() + 1, t.zmin() - 1, t.zmax() + 1), Bool::intersect);
+    return crops[r] = std::move(m);
+  }
+  const ESM& target_around(const CGAL::Bbox_3& b) {
+    const Range r = range_of(b.xmin(), b.xmax());
+    return worth_cropping(r, target_range()) ? crop(r) : target;
+  }
+  // Nested crops for the x ranges to come: halves, quarters, ... of them, each cut from its parent.
+  void plan_crops(std::vector<Range> rs, const Range& parent) {
+    if (rs.size() < 2) return;
+    Range all{1e300, -1e300};
+    for (const auto& r : rs) all = {std::min(all.first, r.first), std::max(all.second, r.second)};
+    Range here = parent;
+    if (worth_cropping(all, parent)) crop(all), here = all;
+    std::sort(rs.begin(), rs.end());
+    const auto mid = rs.begin() + rs.size() / 2;
+    plan_crops({rs.begin(), mid}, here);
+    plan_crops({mid, rs.end()}, here);
   }
 };
 
@@ -361,6 +404,13 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
   return out;
 }
 
+void NativeEngine::plan_target_crops(const std::vector<std::pair<double, double>>& x_ranges) {
+  if (!st_->has_target) return;
+  std::vector<State::Range> rs;
+  for (const auto& [x0, x1] : x_ranges) rs.push_back(State::range_of(x0, x1));
+  st_->plan_crops(rs, st_->target_range());
+}
+
 Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog->patches.at(i).body); }
 
 namespace {
@@ -433,12 +483,12 @@ Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
   // Exact results can hold features far below the float precision of an STL (slivers where the
   // target grazes a slab plane) that rounding pinches. Collapse such needles and flip such caps,
   // from the gentlest setting up, keeping a result only if it changes the volume by < 0.01%.
-  const double vol = CGAL::to_double(PMP::volume(all));
+  const double vol = volume_of(all);
   const struct { double cap_deg, needle, length; } steps[] = {{179.99, 1e3, 1e-5}, {179.9, 1e3, 1e-4}, {178, 100, 1e-3}};
   for (const auto& st : steps) {
     ESM fixed = all;
     PMP::experimental::remove_almost_degenerate_faces(fixed, std::cos(st.cap_deg * CGAL_PI / 180.0), st.needle, st.length);
-    if (std::abs(CGAL::to_double(PMP::volume(fixed)) - vol) > 1e-4 * std::abs(vol)) continue;
+    if (std::abs(volume_of(fixed) - vol) > 1e-4 * std::abs(vol)) continue;
     Mesh m = wrap(std::move(fixed)).mesh();
     if (analyze(as_stored(m)).closed_manifold()) return m;
   }

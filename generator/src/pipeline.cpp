@@ -36,7 +36,8 @@ void parse_define(const std::string& def, std::map<std::string, double>& overrid
   }
 }
 
-Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides, bool progress) {
+Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides, bool progress,
+                 Upto upto) {
   Design d = load_design(design_path);
   for (const auto& [k, v] : overrides) {
     if (k == "T") d.print.T = v;
@@ -54,6 +55,11 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   for (const auto& g : k.components())
     if (g.id != 0) m = std::min({m, g.a, g.b, g.attached.w - g.b, g.attached.v - g.a});
   p.min_length = std::isfinite(m) ? std::floor(m * 1000) / 1000 : std::min(d.base.height, d.base.depth);
+  if (upto == Upto::program) build(p, progress);
+  return p;
+}
+
+void build(Prepared& p, bool progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool tty = progress && isatty(2);
   p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr, &p.engine, [&](const std::string& what) {
@@ -62,7 +68,6 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   });
   if (tty) std::fprintf(stderr, "\r\033[K");
-  return p;
 }
 
 namespace {
@@ -188,12 +193,16 @@ void render_openscad(const Prepared& p, const RenderOptions& o, const std::strin
 
 }  // namespace
 
-RenderResult render(const Prepared& p, const RenderOptions& o) {
+void check_options(const RenderOptions& o) {
   if (o.part != "print" && o.part != "folded") throw Error("--part must be print or folded, got " + o.part);
   if (o.engine != "openscad" && o.engine != "native" && o.engine != "wasm")
     throw Error("--engine must be auto, native, openscad or wasm, got " + o.engine);
+  if (fs::path(o.stl_path).extension() != ".stl") throw Error(o.stl_path + ": the output must be an .stl file");
+}
+
+RenderResult render(const Prepared& p, const RenderOptions& o) {
+  check_options(o);
   const fs::path stl(o.stl_path);
-  if (stl.extension() != ".stl") throw Error(o.stl_path + ": the output must be an .stl file");
   const std::string dir = stl.parent_path().empty() ? "." : stl.parent_path().string();
   RenderResult r;
   r.engine = o.engine;

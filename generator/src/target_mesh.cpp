@@ -47,7 +47,13 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   // read_polygon_mesh repairs and orients polygon soups where it can (duplicate vertices, ...).
   bool ok = false;
   try {
-    ok = PMP::IO::read_polygon_mesh(path, sm, CGAL::parameters::verbose(false));
+    // The plain reader first (fast); the repairing one for soups it cannot make a mesh of.
+    ok = CGAL::IO::read_polygon_mesh(path, sm, CGAL::parameters::verbose(false)) && sm.number_of_faces() > 0 &&
+         sm.is_valid(false);
+    if (!ok) {
+      sm.clear();
+      ok = PMP::IO::read_polygon_mesh(path, sm, CGAL::parameters::verbose(false));
+    }
   } catch (const std::exception& e) {
     throw Error(where + ": cannot read the mesh: " + e.what());
   }

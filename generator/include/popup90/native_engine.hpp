@@ -44,6 +44,9 @@ class NativeEngine {
 
   Solid eval(const csg::NodeP& n);          // modules (call nodes) are evaluated once
   Solid eval_patch(size_t i);               // program.patches[i].body
+  // The x ranges the program will meet the target in (one per component): lets the engine cut
+  // the target into nested pieces once, so each region meets only the piece around it.
+  void plan_target_crops(const std::vector<std::pair<double, double>>& x_ranges);
   // The print solid: all patches flat, united, translated by +T (bed at z = 0).
   Mesh print(const std::function<void(size_t done, size_t total)>& progress = {});
 

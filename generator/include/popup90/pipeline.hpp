@@ -27,9 +27,14 @@ struct Prepared {
   double min_length = 0;  // shortest patch / free length (T must not exceed it)
   std::shared_ptr<NativeEngine> engine;  // took the builder's decisions; reused by native renders
 };
-// `progress`: a status line on stderr while the geometry is built (only where stderr is a terminal).
+enum class Upto { checks, program };
+// Loads the design and its target and checks the constraints; with Upto::program also builds the
+// CSG program (the generator's decisions). `progress`: a status line on stderr while the geometry
+// is built (only where stderr is a terminal).
 Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {},
-                 bool progress = false);
+                 bool progress = false, Upto upto = Upto::program);
+// Builds p.program (what prepare does with Upto::program).
+void build(Prepared& p, bool progress = false);
 
 struct GenerateOptions {
   std::string out_dir;
@@ -63,6 +68,8 @@ struct RenderResult {
 // manifold, one component, bed at z = 0) and writes it as binary STL. Throws Error on failure,
 // leaving no STL behind.
 RenderResult render(const Prepared& p, const RenderOptions& o);
+// Throws on options render() would refuse (call it before the expensive prepare()).
+void check_options(const RenderOptions& o);
 
 // Parses "NAME=VALUE" -D definitions: print parameters go to `overrides`, all are passed on.
 void parse_define(const std::string& def, std::map<std::string, double>& overrides);
