@@ -64,6 +64,18 @@ def designs():
     return out
 
 
+# Issue 4's targets on a 2-core machine (design title prefix, engine) -> seconds.
+TARGETS = {("prototype bunny", "native"): 1.0, ("prototype bunny", "wasm"): 5.0, ("prototype bunny", "openscad"): 60.0,
+           ("prototype bunny", "generate"): 0.2, ("libcgal-demo bunny00", "native"): 5.0}
+
+
+def target_of(title, engine):
+    for (prefix, e), t in TARGETS.items():
+        if title.startswith(prefix) and e == engine:
+            return t
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--timeout", type=float, default=600)
@@ -97,10 +109,14 @@ def main():
         f.write(f"Command: `python3 bench/run.py` (median of {a.repeat} runs, openscad once; timeout {a.timeout:.0f} s).\n")
         f.write("Wall time is end to end (design in, checked, generated, rendered, validated, STL out); peak memory is\n"
                 "GNU time's maximum resident set of the run (popup90, or the openscad / node it waits for).\n\n")
-        f.write("| design | engine | wall time (s) | peak memory (MiB) | output triangles | status |\n|---|---|---|---|---|---|\n")
+        f.write("Target: issue 4's bound for that row (peak memory: 1024 MiB everywhere).\n\n")
+        f.write("| design | engine | wall time (s) | target (s) | peak memory (MiB) | output triangles | status |\n"
+                "|---|---|---|---|---|---|---|\n")
         for r in rows:
             mem = "-" if r[3] != r[3] else f"{r[3]:.0f}"  # nan: killed at the timeout
-            f.write(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {mem} | {r[4]} | {r[5]} |\n")
+            t = target_of(r[0], r[1])
+            verdict = "-" if t is None else f"≤ {t:g}: {'met' if r[5] == 'ok' and r[2] <= t else 'not met'}"
+            f.write(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {verdict} | {mem} | {r[4]} | {r[5]} |\n")
     print("bench: wrote bench/RESULTS.md")
 
 

@@ -15,6 +15,7 @@ add_library(popup90_core STATIC
   src/design_json.cpp
   src/error.cpp
   src/files.cpp
+  src/fold_check.cpp
   src/kinematics.cpp
   src/mesh.cpp
   src/native_engine.cpp
@@ -28,7 +29,7 @@ add_library(popup90_core STATIC
   ${RES_OUT})
 target_include_directories(popup90_core PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/resources)
 target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PkgConfig::polyclipping)
-# CGAL headers are slow to compile: only native_engine.cpp and target_mesh.cpp include them.
+# CGAL headers are slow to compile: only native_engine.cpp, target_mesh.cpp and fold_check.cpp include them.
 target_compile_definitions(popup90_core PUBLIC CGAL_HAS_NO_THREADS POPUP90_VERSION="${PROJECT_VERSION}" PRIVATE POPUP90_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(popup90_core PRIVATE -Wall -Wextra)
 

@@ -62,6 +62,13 @@ int main(int argc, char** argv) {
   check->add_option("design", design, "the *.popup.json design")->required();
   check->add_option("-D", defines, "override a print parameter, e.g. -D T=3");
 
+  int steps = 91;
+  auto* ver = app.add_subcommand("verify", "fold the pop-up from 180 to 90 degrees and check that no bodies collide (exit 1 if they do)");
+  ver->add_option("design", design, "the *.popup.json design")->required();
+  ver->add_option("-D", defines, "override a print parameter, e.g. -D g=0.3");
+  ver->add_option("--steps", steps, "opening angles from 180 to 90 degrees (plus bisections near contacts)")->check(CLI::Range(2, 100000));
+  ver->add_flag("--allow-invalid", allow_invalid, "go on even when constraints are violated");
+
   // generate and render both turn a design into files.
   auto writer = [&](const char* cmd, const char* help, const char* output, const char* define_help) {
     auto* sub = app.add_subcommand(cmd, help);
@@ -152,6 +159,29 @@ int main(int argc, char** argv) {
       }
       std::printf("wrote %s: %s (%s: %.1f s)\n", out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
       return 0;
+    }
+    if (*ver) {
+      Prepared& p = kept(prepare(design, overrides_of(defines), false, Upto::checks));
+      if (int rc = report_violations(p, allow_invalid)) return rc;
+      build(p, true);
+      FoldCheckOptions fo;
+      fo.steps = steps;
+      const FoldCheck fc = verify(p, fo);
+      for (const auto& c : fc.interferences)
+        std::fprintf(stderr, "%s: %s and %s %s at %.2f degrees, near (%.2f, %.2f, %.2f)%s\n", design.c_str(), c.a.c_str(),
+                     c.b.c_str(), c.crossing ? "cross" : "touch", c.theta, c.where.x, c.where.y, c.where.z,
+                     c.joined ? " (outside their hinge zone)" : "");
+      if (!fc.measured)
+        std::printf("%s: folds from 180 to 90 degrees (%d poses): no two bodies come within %s mm\n", design.c_str(), fc.poses,
+                    fmt_len(fo.near).c_str());
+      else
+        std::printf("%s: folds from 180 to 90 degrees (%d poses): closest %.3f mm, %s and %s%s at %.2f degrees\n",
+                    design.c_str(), fc.poses, fc.closest.clearance, fc.closest.a.c_str(), fc.closest.b.c_str(),
+                    fc.closest.joined ? " (hinged: outside the hinge zone)" : "", fc.closest.theta);
+      if (fc.ok()) return 0;
+      std::fprintf(stderr, "popup90: %zu pair%s of bodies interfere while folding\n", fc.interferences.size(),
+                   fc.interferences.size() == 1 ? "" : "s");
+      return kViolations;
     }
     if (*imp) {
       Base b;

@@ -31,10 +31,6 @@ constexpr double kOverhangTol = 0.01;  // overhangs below this (interactive-drag
 constexpr double kEps = csg::kLip;     // overlaps that keep unions manifold (corefinement does not fuse touching faces)
 constexpr double kBlock = 2 * kEps;    // block margins: different from kEps so no two faces coincide
 
-std::string ref_name(PatchRef r) {
-  if (r.component == 0) return r.kind == PatchKind::vertical ? "the base wall" : "the base floor";
-  return std::string("the ") + to_string(r.kind) + " patch of component " + std::to_string(r.component);
-}
 std::string short_name(PatchRef r) {
   return r.component == 0 ? (r.kind == PatchKind::vertical ? "wall" : "floor")
                           : std::to_string(r.component) + "_" + to_string(r.kind);
@@ -117,12 +113,9 @@ class Builder {
       if (s.ref.component != 0 && trimmed_[s.module] && s.body) remove_islands(s);
       else assemble(s, true);
     }
-    // Trimmings of patches that fell back are used by nothing, nor is the relief of a trimmed
-    // patch (its sweep meets the target in the patch's one intersection).
+    // Trimmings of patches that fell back are used by nothing.
     std::erase_if(prog_.modules, [&](const csg::Module& m) {
-      if (m.name.rfind("trimmed_", 0) == 0) return !trimmed_["patch_" + m.name.substr(8)];
-      if (m.name.rfind("relief_", 0) == 0) return trimmed_["patch_" + m.name.substr(7)];
-      return false;
+      return m.name.rfind("trimmed_", 0) == 0 && !trimmed_["patch_" + m.name.substr(8)];
     });
     return std::move(prog_);
   }
@@ -178,16 +171,16 @@ class Builder {
     const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
     s.doc = std::string(vert ? "Vertical" : "Horizontal") + " patch of component " + std::to_string(r.component) +
             ": x [" + fmt_len(cg.x0) + ", " + fmt_len(cg.x1) + "], flat y [" + fmt_len(fr.y0) + ", " +
-            fmt_len(fr.y1) + "]; concave fold at y = " + fmt_len(yc) + " hinged to " + ref_name(sup) +
+            fmt_len(fr.y1) + "]; concave fold at y = " + fmt_len(yc) + " hinged to " + patch_name(sup) +
             ", convex fold at y = " + fmt_len(cg.Y_C) + ".";
     const ComponentGeometry& sg = k_.component(sup.component);
     const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc) - g, y1 = vert ? Expr(yc) + g : Expr(yc + 1.0);
     if (cg.x1 - sg.x1 > kOverhangTol)
       s.cuts.push_back({sg.x1, cg.x1 + 1.0, y0, y1,
-                        "overhang beyond " + ref_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
+                        "overhang beyond " + patch_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
     if (sg.x0 - cg.x0 > kOverhangTol)
       s.cuts.push_back({cg.x0 - 1.0, sg.x0, y0, y1,
-                        "overhang beyond " + ref_name(sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, gap g"});
+                        "overhang beyond " + patch_name(sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, gap g"});
     return s;
   }
 
@@ -213,7 +206,7 @@ class Builder {
         s.ref.kind, s.pivot,
         csg::unite({web(yc - kEps * dir, Expr(yc) + (g_f + kEps) * dir, "concave hinge web, full width"),
                     web(Expr(cg.Y_C) - (g_f * 0.5 + kEps) * dir, cg.Y_C + kEps * dir, "convex hinge web, full width")}));
-    prog_.modules.push_back({name, "Outline trimming of " + ref_name(s.ref) + ": its slab at 90° intersected with the target; hinge webs kept whole.",
+    prog_.modules.push_back({name, "Outline trimming of " + patch_name(s.ref) + ": its slab at 90° intersected with the target; hinge webs kept whole.",
                              csg::unite({cut, webs})});
     trim_[s.module] = {slab90, webs};
     const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, cut));
@@ -290,9 +283,9 @@ class Builder {
     std::vector<NodeP> parts{csg::box_node(region, what)};
     parts.insert(parts.end(), blocks.begin(), blocks.end());
     const std::string name = "relief_" + short_name(r), sweep = "sweep_" + short_name(r);
-    prog_.modules.push_back({sweep, "Sweep region of " + ref_name(r) + " minus the blocks of the components before it.",
+    prog_.modules.push_back({sweep, "Sweep region of " + patch_name(r) + " minus the blocks of the components before it.",
                              parts.size() == 1 ? parts[0] : csg::subtract(parts)});
-    prog_.modules.push_back({name, "Relief of " + ref_name(r) + ": its sweep region within the target.",
+    prog_.modules.push_back({name, "Relief of " + patch_name(r) + ": its sweep region within the target.",
                              csg::intersect({csg::call(sweep), csg::target_node()})});
     const Solid relief = eng_.eval(csg::call(name));
     if (relief.empty()) {
@@ -315,6 +308,10 @@ class Builder {
       const bool t = trimmed_.count(s.module) && trimmed_.at(s.module);
       any_trim |= t;
       parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call("trimmed_" + short_name(s.ref))) : csg::slab_node(s.slab));
+      // Relief can reach beyond a trimmed outline (where the target bulges past the slab): the
+      // ancestors are cut under it too, or it would fuse with them in the flat print.
+      if (const auto rel = relief_.find(s.module); t && rel != relief_.end())
+        parts.push_back(csg::to_flat(s.ref.kind, s.pivot, rel->second));
     }
     if (!any_trim) parts.clear();
     return outline_[id] = parts;
@@ -339,6 +336,42 @@ class Builder {
     const double y = concave_end ? (r.component == 0 ? 0.0 : vert ? cg.Y_V : cg.Y_H) : cg.Y_C;
     // Vertical patches (and the wall) run toward +y from their concave end.
     return vert == concave_end ? b.min.y <= y + 1e-3 : b.max.y >= y - 1e-3;
+  }
+
+  // Where the patch a concave fold is hinged to is trimmed away along the fold, the patch's end
+  // would meet whatever lies beyond (an ancestor's material): cut a full-thickness strip g long
+  // there, as for an overhang past the support's rectangle.
+  std::vector<csg::Cut> unsupported_cuts(PatchRef r) {
+    std::vector<csg::Cut> out;
+    if (!target_ || r.component == 0) return out;
+    const ComponentGeometry& cg = k_.component(r.component);
+    const bool vert = r.kind == PatchKind::vertical;
+    const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
+    if (sup.component == 0) return out;
+    const csg::PatchSolid* sp = nullptr;
+    for (const auto& p : prog_.patches)
+      if (p.ref == sup) sp = &p;
+    if (!sp || !trimmed_[sp->module]) return out;
+    const ComponentGeometry& sg = k_.component(sup.component);
+    const double yc = vert ? cg.Y_V : cg.Y_H, lo = std::max(cg.x0, sg.x0), hi = std::min(cg.x1, sg.x1);
+    if (hi <= lo) return out;
+    // The support's trimmed slab along the fold, on its side (vertical patches run toward +y).
+    const double ya = vert ? yc - 4 * kEps : yc + kEps, yb = vert ? yc - kEps : yc + 4 * kEps;
+    const Solid support = eng_.eval(csg::to_flat(sup.kind, sp->pivot, csg::call("trimmed_" + short_name(sup))));
+    const auto cover = x_cover(eng_.intersect(support, eng_.box({{lo - 1, ya, -d_.print.T - 1}, {hi + 1, yb, 1}})));
+    double x = lo;
+    auto gap = [&](double a, double b) {
+      if (b - a <= kOverhangTol) return;
+      const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc) - g, y1 = vert ? Expr(yc) + g : Expr(yc + 1.0);
+      out.push_back({a, b, y0, y1, "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" +
+                                       fmt_len(a) + ", " + fmt_len(b) + "]): no hinge, gap g"});
+    };
+    for (const auto& [a, b] : cover) {
+      gap(x, std::min(a, hi));
+      x = std::max(x, b);
+    }
+    gap(x, hi);
+    return out;
   }
 
   void assemble(csg::PatchSolid& s, bool final) {
@@ -367,6 +400,7 @@ class Builder {
       s.planar = false;
     }
     for (const auto& c : s.cuts) parts.push_back(csg::cut_node(c, target_ ? top_ : 1.0));
+    for (const auto& c : unsupported_cuts(s.ref)) parts.push_back(csg::cut_node(c, top_));
     // Cut-outs of descendants overlapping this patch in the flat state.
     std::vector<Rect> made;
     for (const auto& dg : k_.components()) {
@@ -418,14 +452,14 @@ class Builder {
     for (const Box3& b : islands) {
       const Box3 grown{b.min - Vec3(kEps), b.max + Vec3(kEps)};
       if (!eng_.intersect(kept, eng_.box(grown)).empty()) {
-        note(ref_name(s.ref) + ": an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) +
+        note(patch_name(s.ref) + ": an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) +
              "] is kept: its box overlaps the hinged part");
         continue;
       }
       parts.push_back(csg::box_node({grown.min.x, grown.max.x, grown.min.y, grown.max.y, grown.min.z, grown.max.z},
                                     "island: not connected to the concave hinge, removed"));
       prog_.stats.islands++;
-      note(ref_name(s.ref) + ": removed an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" +
+      note(patch_name(s.ref) + ": removed an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" +
            fmt_len(b.min.y) + ", " + fmt_len(b.max.y) + "]");
     }
     if (parts.size() > 1) s.body = csg::subtract(parts);

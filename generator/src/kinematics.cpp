@@ -145,6 +145,11 @@ Rect Kinematics::footprint(int id) const {
 
 Rect Kinematics::card() const { return footprint(0); }
 
+std::string patch_name(PatchRef r) {
+  if (r.component == 0) return r.kind == PatchKind::vertical ? "the base wall" : "the base floor";
+  return std::string("the ") + to_string(r.kind) + " patch of component " + std::to_string(r.component);
+}
+
 Pose Kinematics::pose(PatchRef p, double theta) const {
   const Vec3 o = pivot(p);
   Pose r;

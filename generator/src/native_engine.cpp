@@ -227,6 +227,7 @@ struct NativeEngine::State {
     double best = 1e300;
     for (const auto& [k, m] : crops)
       if (k.first <= r.first && k.second >= r.second && k.second - k.first < best) src = &m, best = k.second - k.first;
+    if (src->number_of_faces() == 0) return crops[r] = ESM();  // no target there
     const CGAL::Bbox_3 t = PMP::bbox(*src);
     ESM m = boolean(*src, box_mesh(r.first, r.second, t.ymin() - 1, t.ymax() + 1, t.zmin() - 1, t.zmax() + 1), Bool::intersect);
     return crops[r] = std::move(m);

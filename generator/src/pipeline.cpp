@@ -59,6 +59,14 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   return p;
 }
 
+FoldCheck verify(const Prepared& p, const FoldCheckOptions& o) {
+  if (!p.engine) throw Error("internal: the design was prepared without a native engine");
+  p.engine->rebind(p.program);
+  std::vector<PatchBody> bodies;
+  for (size_t i = 0; i < p.program.patches.size(); ++i) bodies.push_back({p.program.patches[i].ref, p.engine->eval_patch(i).mesh()});
+  return check_fold(p.kin, p.design.print, bodies, o);
+}
+
 void build(Prepared& p, bool progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool tty = progress && isatty(2);

@@ -2,6 +2,7 @@
 // the fold motion M_θ and the rigid per-patch poses. Everything else derives from this module.
 #pragma once
 #include <array>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -53,6 +54,9 @@ struct ComponentGeometry {
   double Y_V = 0, Y_C = 0, Y_H = 0;  // flat y' of the V fold, convex fold, H fold
   std::vector<int> children;         // ids, sorted by x0
 };
+
+// "the base wall", "the vertical patch of component 3".
+std::string patch_name(PatchRef r);
 
 // Rigid transform p -> R p + t.
 struct Pose {

@@ -8,6 +8,7 @@
 #include "popup90/constraints.hpp"
 #include "popup90/csg.hpp"
 #include "popup90/design.hpp"
+#include "popup90/fold_check.hpp"
 #include "popup90/kinematics.hpp"
 #include "popup90/mesh.hpp"
 #include "popup90/native_engine.hpp"
@@ -70,6 +71,9 @@ struct RenderResult {
 RenderResult render(const Prepared& p, const RenderOptions& o);
 // Throws on options render() would refuse (call it before the expensive prepare()).
 void check_options(const RenderOptions& o);
+
+// The fold check (fold_check.hpp) on the patch bodies the native engine evaluates.
+FoldCheck verify(const Prepared& p, const FoldCheckOptions& o = {});
 
 // Parses "NAME=VALUE" -D definitions: print parameters go to `overrides`, all are passed on.
 void parse_define(const std::string& def, std::map<std::string, double>& overrides);

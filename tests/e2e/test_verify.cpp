@@ -1,0 +1,73 @@
+// The fold check (popup90 verify): the shipped examples fold from 180° to 90° without collisions,
+// and a body forced into a neighbour is caught at the angle it starts to cross.
+#include "checks.hpp"
+#include "popup90/fold_check.hpp"
+
+using namespace popup90;
+using namespace popup90::test;
+
+namespace {
+
+// A box given in the 90° frame, laid into the flat frame of patch `r` (as its body would be).
+Mesh box_in_flat_frame(const Kinematics& k, PatchRef r, Vec3 lo, Vec3 hi) {
+  Mesh m;
+  const Pose to_flat = k.pose(r, 180.0);
+  for (int c = 0; c < 8; ++c)
+    m.vertices.push_back(to_flat.apply({(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z}));
+  // Outward-facing triangles of the unit cube's corners (bit 0: x, bit 1: y, bit 2: z).
+  const uint32_t f[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                             {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& t : f) m.triangles.push_back({t[0], t[1], t[2]});
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("verify: the examples fold from 180 to 90 degrees without collisions") {
+  for (const char* ex : {"single", "siblings", "tree", "bunny", "torus", "tower"}) {
+    CAPTURE(ex);
+    const Cmd c = run(std::string(POPUP90_BIN) + " verify " + example(ex));
+    INFO(c.out);
+    CHECK(c.rc == 0);
+    CHECK(c.out.find("folds from 180 to 90 degrees") != std::string::npos);
+  }
+}
+
+TEST_CASE("verify: a body forced into a neighbour is caught") {
+  Prepared p = prepare(example("single"));
+  const FoldCheck good = verify(p);
+  CHECK(good.ok());
+  CHECK(good.poses >= 91);
+  REQUIRE(good.measured);
+  // Flat, a component is g away from the cut-out around it: the closest approach is about g.
+  CHECK(good.closest.clearance > 0.1);
+  CHECK(good.closest.clearance <= p.design.print.g + 1e-6);
+
+  // A block on the back of component 1's vertical patch, reaching past its side (where the wall
+  // has no cut-out) and through the wall (y = 0) at 90°.
+  const ComponentGeometry& c = p.kin.component(1);
+  std::vector<PatchBody> bodies;
+  for (size_t i = 0; i < p.program.patches.size(); ++i) bodies.push_back({p.program.patches[i].ref, p.engine->eval_patch(i).mesh()});
+  const PatchRef v{1, PatchKind::vertical};
+  const double y0 = c.vfold.origin.y, zmid = c.vfold.origin.z + c.a / 2;
+  for (auto& b : bodies) {
+    if (!(b.ref == v)) continue;
+    const Mesh block = box_in_flat_frame(p.kin, v, {c.x1 - 5, y0 - 1, zmid - 2}, {c.x1 + 5, 5.0, zmid + 2});
+    const uint32_t base = static_cast<uint32_t>(b.flat.vertices.size());
+    b.flat.vertices.insert(b.flat.vertices.end(), block.vertices.begin(), block.vertices.end());
+    for (auto t : block.triangles) b.flat.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  const FoldCheck bad = check_fold(p.kin, p.design.print, bodies);
+  CHECK_FALSE(bad.ok());
+  bool wall = false;
+  for (const auto& f : bad.interferences) {
+    INFO(f.a << " / " << f.b << " at " << f.theta);
+    if ((f.a == "the base wall" || f.b == "the base wall") && (f.a.find("component 1") != std::string::npos || f.b.find("component 1") != std::string::npos)) {
+      wall = true;
+      // The block starts at the patch's back and reaches 5 mm behind the wall: it crosses before 90°.
+      CHECK(f.theta > 90.0);
+      CHECK(f.theta < 180.0);
+    }
+  }
+  CHECK(wall);
+}
