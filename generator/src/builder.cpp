@@ -82,6 +82,7 @@ class Builder {
       }
       tell("segmenting the space");
       segment();
+      merge_sweeps();
       // A trimmed patch that its children's cut-outs split (a piece hinged only at the convex
       // fold) would break the mechanism: it keeps its rectangle instead, as the prototype's
       // second pass does. A fallback changes outlines, so repeat until nothing changes.
@@ -113,9 +114,12 @@ class Builder {
       if (s.ref.component != 0 && trimmed_[s.module] && s.body) remove_islands(s);
       else assemble(s, true);
     }
-    // Trimmings of patches that fell back are used by nothing.
+    // Trimmings of patches that fell back are used by nothing, nor is the relief of a trimmed
+    // patch (its trimming holds its sweep).
     std::erase_if(prog_.modules, [&](const csg::Module& m) {
-      return m.name.rfind("trimmed_", 0) == 0 && !trimmed_["patch_" + m.name.substr(8)];
+      if (m.name.rfind("trimmed_", 0) == 0) return !trimmed_["patch_" + m.name.substr(8)];
+      if (m.name.rfind("relief_", 0) == 0) return trimmed_["patch_" + m.name.substr(7)];
+      return false;
     });
     return std::move(prog_);
   }
@@ -244,6 +248,26 @@ class Builder {
     }
   }
 
+  // A trimmed patch with relief meets the target once: its trimming becomes (slab ∪ sweep) ∩
+  // target plus the webs, not (slab ∩ target) ∪ (sweep ∩ target), whose union would run along
+  // shared pieces of the target's surface. The outline its ancestors cut then includes the relief
+  // too, which can reach past the trimmed slab where the target bulges (it would fuse with them
+  // in the flat print), and body and outline share one module that every engine evaluates once.
+  void merge_sweeps() {
+    for (const auto& s : prog_.patches) {
+      if (!trimmed_[s.module] || !sweep_.count(s.module)) continue;
+      const std::string name = "trimmed_" + short_name(s.ref);
+      auto it = std::find_if(prog_.modules.begin(), prog_.modules.end(), [&](const csg::Module& m) { return m.name == name; });
+      const Trim& t = trim_.at(s.module);
+      csg::Module m = *it;
+      m.doc = "Outline trimming of " + patch_name(s.ref) +
+              " with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.";
+      m.body = csg::unite({csg::intersect({csg::unite({t.slab90, sweep_.at(s.module)}), csg::target_node()}), t.webs});
+      prog_.modules.erase(it);
+      prog_.modules.push_back(std::move(m));  // after the sweep module it calls
+    }
+  }
+
   // Spatial segmentation (paper Eq. 3–4, prototype order and blocks), in the 90° frame.
   void segment() {
     const double H = d_.base.height, D = d_.base.depth;
@@ -308,10 +332,6 @@ class Builder {
       const bool t = trimmed_.count(s.module) && trimmed_.at(s.module);
       any_trim |= t;
       parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call("trimmed_" + short_name(s.ref))) : csg::slab_node(s.slab));
-      // Relief can reach beyond a trimmed outline (where the target bulges past the slab): the
-      // ancestors are cut under it too, or it would fuse with them in the flat print.
-      if (const auto rel = relief_.find(s.module); t && rel != relief_.end())
-        parts.push_back(csg::to_flat(s.ref.kind, s.pivot, rel->second));
     }
     if (!any_trim) parts.clear();
     return outline_[id] = parts;
@@ -381,17 +401,10 @@ class Builder {
     const bool trimmed = trimmed_.count(s.module) && trimmed_.at(s.module);
     const auto rel = relief_.find(s.module);
     // Trimmed slab and relief are made at 90° and laid flat together; a rectangle slab is flat already.
-    // Trimmed with relief: slab and sweep meet the target in one intersection ((A ∪ B) ∩ T, not
-    // (A ∩ T) ∪ (B ∩ T), whose union would run along shared pieces of the target's surface).
+    // The trimming of a patch with relief includes its sweep (see merge_sweeps).
     NodeP at90;
-    if (trimmed && rel != relief_.end()) {
-      const Trim& t = trim_.at(s.module);
-      at90 = csg::unite({csg::intersect({csg::unite({t.slab90, sweep_.at(s.module)}), csg::target_node()}), t.webs});
-    } else if (trimmed) {
-      at90 = csg::call("trimmed_" + short_name(s.ref));
-    } else if (rel != relief_.end()) {
-      at90 = rel->second;
-    }
+    if (trimmed) at90 = csg::call("trimmed_" + short_name(s.ref));
+    else if (rel != relief_.end()) at90 = rel->second;
     if (!at90) {
       parts.push_back(csg::slab_node(s.slab));
     } else {
