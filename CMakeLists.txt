@@ -20,6 +20,7 @@ find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(polyclipping REQUIRED IMPORTED_TARGET polyclipping)
+pkg_check_modules(libzip REQUIRED IMPORTED_TARGET libzip)
 
 add_subdirectory(generator)
 

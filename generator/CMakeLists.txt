@@ -1,10 +1,11 @@
 # Embed the .scad template and library in the binary, so popup90 is self-contained.
-set(RES_IN ${CMAKE_SOURCE_DIR}/templates/popup.scad.mustache ${CMAKE_SOURCE_DIR}/scad_lib/popup90.scad)
+set(RES_IN ${CMAKE_SOURCE_DIR}/templates/popup.scad.mustache ${CMAKE_SOURCE_DIR}/scad_lib/popup90.scad
+           ${CMAKE_SOURCE_DIR}/templates/prusaslicer-tpu.ini)
 set(RES_OUT ${CMAKE_CURRENT_BINARY_DIR}/resources/resources.hpp)
 add_custom_command(
   OUTPUT ${RES_OUT}
   COMMAND ${CMAKE_COMMAND} -DOUT=${RES_OUT} -DTEMPLATE=${CMAKE_SOURCE_DIR}/templates/popup.scad.mustache
-          -DLIBRARY=${CMAKE_SOURCE_DIR}/scad_lib/popup90.scad -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_resources.cmake
+          -DLIBRARY=${CMAKE_SOURCE_DIR}/scad_lib/popup90.scad -DSLICER=${CMAKE_SOURCE_DIR}/templates/prusaslicer-tpu.ini -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_resources.cmake
   DEPENDS ${RES_IN} ${CMAKE_CURRENT_SOURCE_DIR}/embed_resources.cmake
   COMMENT "Embedding templates/ and scad_lib/")
 
@@ -15,20 +16,24 @@ add_library(popup90_core STATIC
   src/design_json.cpp
   src/error.cpp
   src/files.cpp
+  src/threemf.cpp
   src/fold_check.cpp
   src/kinematics.cpp
   src/mesh.cpp
   src/native_engine.cpp
   src/openscad_runner.cpp
   src/pipeline.cpp
+  src/process.cpp
   src/projection.cpp
   src/prototype_layout.cpp
+  src/report.cpp
   src/scad_emitter.cpp
+  src/slicer.cpp
   src/svg.cpp
   src/target_mesh.cpp
   ${RES_OUT})
 target_include_directories(popup90_core PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/resources)
-target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PkgConfig::polyclipping)
+target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PkgConfig::polyclipping PkgConfig::libzip)
 # CGAL headers are slow to compile: only native_engine.cpp, target_mesh.cpp and fold_check.cpp include them.
 target_compile_definitions(popup90_core PUBLIC CGAL_HAS_NO_THREADS POPUP90_VERSION="${PROJECT_VERSION}" PRIVATE POPUP90_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(popup90_core PRIVATE -Wall -Wextra)

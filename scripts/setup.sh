@@ -6,8 +6,8 @@ pkgs=(
   build-essential cmake ninja-build pkg-config git
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
   libglm-dev doctest-dev nlohmann-json3-dev libcli11-dev libfmt-dev libkainjow-mustache-dev
-  libpolyclipping-dev libcgal-demo
-  openscad xvfb xauth
+  libpolyclipping-dev libzip-dev libcgal-demo
+  openscad xvfb xauth prusa-slicer
 )
 # node and npm (for npm's public-domain bunny) from Debian only where the machine has none.
 command -v node >/dev/null || pkgs+=(nodejs)

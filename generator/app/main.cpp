@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "openscad", "native", "wasm"}));
   ren->add_option("--openscad", openscad, "openscad executable (default: from PATH)");
   ren->add_flag("-q,--quiet", quiet, "no progress output");
+  bool slice = false, verify_fold = false;
+  ren->add_flag("--slice", slice, "slice the print with prusa-slicer (NAME.gcode; estimates in the report)");
+  ren->add_flag("--verify", verify_fold, "run the fold check (popup90 verify) into the report; exit 1 on a collision");
 
   auto* imp = app.add_subcommand("import-layout", "convert the prototype's layout file into a design");
   imp->add_option("layout", layout, "the prototype's LAYOUT.txt")->required();
@@ -142,6 +145,8 @@ int main(int argc, char** argv) {
       o.standalone = standalone;
       o.force = force;
       o.progress = !quiet;
+      o.slice = slice;
+      o.verify = verify_fold;
       check_options(o);
       Prepared& p = kept(prepare(design, overrides_of(defines), false, Upto::checks));
       if (int rc = report_violations(p, allow_invalid)) return rc;
@@ -158,6 +163,14 @@ int main(int argc, char** argv) {
         for (const auto& n : p.program.notes) std::printf("  %s\n", n.c_str());
       }
       std::printf("wrote %s: %s (%s: %.1f s)\n", out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
+      if (!r.report_path.empty()) std::printf("wrote %s, %s, %s\n", r.svg_path.c_str(), r.threemf_path.c_str(), r.report_path.c_str());
+      for (const auto& l : r.slicer_problems) std::fprintf(stderr, "prusa-slicer: %s\n", l.c_str());
+      if (r.fold && !r.fold->ok()) {
+        for (const auto& c : r.fold->interferences)
+          std::fprintf(stderr, "%s: %s and %s %s at %.2f degrees\n", design.c_str(), c.a.c_str(), c.b.c_str(),
+                       c.crossing ? "cross" : "touch", c.theta);
+        return kViolations;
+      }
       return 0;
     }
     if (*ver) {

@@ -97,6 +97,8 @@ class Builder {
           if (!why.empty()) {
             trimmed_[s.module] = false;
             prog_.stats.trimmed--, prog_.stats.fallbacks++;
+            s.shape = csg::PatchSolid::Shape::fallback;
+            s.why = why;
             note("component " + std::to_string(s.ref.component) + ", " + to_string(s.ref.kind) +
                  " patch: keeps its rectangle: " + why);
             s.doc += " Not trimmed after all (fallback to the rectangle): " + why + ".";
@@ -216,6 +218,7 @@ class Builder {
     const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, cut));
     const PrintParams& p = d_.print;
     std::string why;
+    double concave_len = 0, convex_len = 0;
     if (flat.empty()) {
       why = "the target does not reach the slab";
     } else if (const size_t n = flat.components().size(); n > 1) {
@@ -229,17 +232,22 @@ class Builder {
         return x_cover(eng_.intersect(flat, z));
       };
       double concave = 0, convex = 0, shortest = 1e9;
+      concave_len = 0;
       for (auto [a, b] : zone(yc, yc + dir * p.g_f)) {
         const double l = std::min(b, sg.x1) - std::max(a, sg.x0);
-        if (l > 0) concave = std::max(concave, l), shortest = std::min(shortest, l);
+        if (l > 0) concave = std::max(concave, l), shortest = std::min(shortest, l), concave_len += l;
       }
       for (auto [a, b] : zone(cg.Y_C, cg.Y_C - dir * p.g_f / 2)) convex = std::max(convex, b - a);
+      convex_len = convex;
       if (concave < p.nozzle) why = "its concave hinge would be " + fmt_len(concave) + " mm long (< nozzle " + fmt_len(p.nozzle) + ")";
       else if (shortest < p.nozzle) why = "a piece of its concave hinge would be " + fmt_len(shortest) + " mm long (< nozzle)";
       else if (convex < p.nozzle) why = "its convex hinge would be " + fmt_len(convex) + " mm long (< nozzle)";
     }
     trimmed_[s.module] = why.empty();
     (why.empty() ? prog_.stats.trimmed : prog_.stats.fallbacks)++;
+    s.shape = why.empty() ? csg::PatchSolid::Shape::trimmed : csg::PatchSolid::Shape::fallback;
+    s.why = why;
+    if (why.empty()) s.hinge_concave = concave_len, s.hinge_convex = convex_len;
     if (!why.empty()) {
       note("component " + std::to_string(cg.id) + ", " + to_string(s.ref.kind) + " patch: keeps its rectangle: " + why);
       s.doc += " Not trimmed (fallback to the rectangle): " + why + ".";
@@ -317,6 +325,8 @@ class Builder {
       return;
     }
     prog_.stats.relief_volume += relief.volume();
+    for (auto& s : prog_.patches)
+      if (s.ref == r) s.relief_volume = relief.volume();
     relief_["patch_" + short_name(r)] = csg::call(name);
     sweep_["patch_" + short_name(r)] = csg::call(sweep);
   }

@@ -25,15 +25,6 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 K::Point_3 pt(const Vec3& v) { return {v.x, v.y, v.z}; }
 Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
-Pose inverse(const Pose& p) {
-  Pose r;
-  r.R = glm::transpose(p.R);
-  r.t = -(r.R * p.t);
-  return r;
-}
-Pose compose(const Pose& a, const Pose& b) {  // a ∘ b
-  return {a.R * b.R, a.R * b.t + a.t};
-}
 
 struct Body {
   PatchRef ref;
@@ -62,7 +53,7 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
     Body b;
     b.ref = pb.ref;
     // Flat frame -> 90° frame: the inverse of the pose at 180°.
-    const Pose to90 = inverse(k.pose(pb.ref, 180.0));
+    const Pose to90 = k.pose(pb.ref, 180.0).inverse();
     for (const auto& v : pb.flat.vertices) b.pts.push_back(to90.apply(v));
     if (b.pts.empty()) continue;
     b.box = {b.pts[0], b.pts[0]};
@@ -132,7 +123,7 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
     Meet m;
     // Points and edges of `from` against the tree of `to`, in `to`'s frame.
     auto one_way = [&](const Body& from, size_t fi, const Body& to, size_t ti) {
-      const Pose world = pose[fi], rel = compose(inverse(pose[ti]), pose[fi]);
+      const Pose world = pose[fi], rel = pose[fi].then(pose[ti].inverse());
       const Pose to_world = pose[ti];
       std::vector<char> skip(from.pts.size());
       std::vector<K::Point_3> moved(from.pts.size());

@@ -327,6 +327,57 @@ VoxelCompare voxel_compare(const Mesh& a, const Mesh& b, double h) {
   return r;
 }
 
+namespace {
+using Intervals = std::vector<std::pair<double, double>>;
+Intervals clip_merge(Intervals iv, double z0, double z1) {
+  std::sort(iv.begin(), iv.end());
+  Intervals out;
+  for (auto [a, b] : iv) {
+    a = std::max(a, z0), b = std::min(b, z1);
+    if (b <= a) continue;
+    if (!out.empty() && a <= out.back().second) out.back().second = std::max(out.back().second, b);
+    else out.emplace_back(a, b);
+  }
+  return out;
+}
+double length(const Intervals& iv) {
+  double l = 0;
+  for (auto [a, b] : iv) l += b - a;
+  return l;
+}
+double overlap(const Intervals& p, const Intervals& q) {  // both merged and sorted
+  double l = 0;
+  for (size_t i = 0, j = 0; i < p.size() && j < q.size();) {
+    l += std::max(0.0, std::min(p[i].second, q[j].second) - std::max(p[i].first, q[j].first));
+    (p[i].second < q[j].second ? i : j)++;
+  }
+  return l;
+}
+}  // namespace
+
+OverlapVolumes overlap_volumes(const std::vector<const Mesh*>& a, const Mesh& b, const Box3& box, double h) {
+  const size_t nx = std::max<size_t>(1, static_cast<size_t>(std::ceil((box.max.x - box.min.x) / h)));
+  const size_t ny = std::max<size_t>(1, static_cast<size_t>(std::ceil((box.max.y - box.min.y) / h)));
+  std::vector<ColumnIndex> ia;
+  for (const Mesh* m : a) ia.emplace_back(*m, box.min.x, box.min.y, h, nx, ny);
+  const ColumnIndex ib(b, box.min.x, box.min.y, h, nx, ny);
+  OverlapVolumes r;
+  for (size_t ix = 0; ix < nx; ++ix)
+    for (size_t iy = 0; iy < ny; ++iy) {
+      if (box.min.x + (ix + 0.5) * h > box.max.x || box.min.y + (iy + 0.5) * h > box.max.y) continue;
+      Intervals ua;
+      for (const auto& c : ia) {
+        const auto iv = c.column(ix, iy);
+        ua.insert(ua.end(), iv.begin(), iv.end());
+      }
+      ua = clip_merge(std::move(ua), box.min.z, box.max.z);
+      const Intervals ub = clip_merge(ib.column(ix, iy), box.min.z, box.max.z);
+      r.a += length(ua), r.b += length(ub), r.both += overlap(ua, ub);
+    }
+  r.a *= h * h, r.b *= h * h, r.both *= h * h;
+  return r;
+}
+
 std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y) {
   std::vector<std::pair<double, int>> hits;
   double z;

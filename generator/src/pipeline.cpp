@@ -12,6 +12,9 @@
 #include "popup90/error.hpp"
 #include "popup90/files.hpp"
 #include "popup90/native_engine.hpp"
+#include "popup90/report.hpp"
+#include "popup90/slicer.hpp"
+#include "popup90/threemf.hpp"
 #include "popup90/openscad_runner.hpp"
 #include "popup90/scad_emitter.hpp"
 #include "popup90/svg.hpp"
@@ -139,10 +142,30 @@ void validate_and_write(const Prepared& p, const RenderOptions& o, const Mesh& c
       throw Error(o.stl_path + ": the print solid does not sit on the bed (z min = " + fmt_len(r.report.bbox.min.z) + ")");
   }
   write_stl_binary(o.stl_path, mesh);  // exactly what was validated
-  if (o.part == "print") {
-    r.svg_path = (fs::path(o.stl_path).parent_path() / (fs::path(o.stl_path).stem().string() + ".svg")).string();
-    write_file_atomic(r.svg_path, flat_pattern_svg(p.kin, p.design.print, mesh));
+  if (o.part != "print") return;
+  auto beside = [&](const std::string& ext) {
+    return (fs::path(o.stl_path).parent_path() / (fs::path(o.stl_path).stem().string() + ext)).string();
+  };
+  r.svg_path = beside(".svg");
+  write_file_atomic(r.svg_path, flat_pattern_svg(p.kin, p.design.print, mesh));
+  r.threemf_path = beside(".3mf");
+  write_3mf(r.threemf_path, mesh, p.design.name);
+  FabricationReport rep = make_report(p, mesh, r.engine, fs::path(o.stl_path).filename().string());
+  if (o.verify) {
+    if (o.progress) std::fprintf(stderr, "popup90: fold check (180 to 90 degrees)\n");
+    rep.fold = verify(p);
+    r.fold = rep.fold;
   }
+  if (o.slice) {
+    if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");
+    const SliceRun sr = slice_with_prusa(o.stl_path, beside(".gcode"));
+    rep.slice = sr.estimate;
+    rep.slice->gcode = fs::path(sr.estimate.gcode).filename().string();
+    r.slicer_problems = sr.problems;
+  }
+  r.report_path = beside(".report.md");
+  write_file_atomic(r.report_path, to_markdown(rep));
+  write_file_atomic(beside(".report.json"), to_json(rep));
 }
 
 void render_native(const Prepared& p, const RenderOptions& o, RenderResult& r) {
@@ -206,6 +229,9 @@ void check_options(const RenderOptions& o) {
   if (o.engine != "openscad" && o.engine != "native" && o.engine != "wasm")
     throw Error("--engine must be auto, native, openscad or wasm, got " + o.engine);
   if (fs::path(o.stl_path).extension() != ".stl") throw Error(o.stl_path + ": the output must be an .stl file");
+  if ((o.slice || o.verify) && o.part != "print") throw Error("--slice and --verify apply to the print part");
+  if (o.slice && find_prusa_slicer().empty())
+    throw Error("--slice: prusa-slicer is not installed (Debian: apt install prusa-slicer), or set POPUP90_PRUSA_SLICER");
 }
 
 RenderResult render(const Prepared& p, const RenderOptions& o) {

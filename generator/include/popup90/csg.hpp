@@ -119,6 +119,12 @@ struct PatchSolid {
   std::vector<Cut> cuts;  // planar cut-outs and gaps (flat frame)
   NodeP body;          // the whole patch solid (flat frame)
   bool planar = true;  // body == slab − cuts (the analytic volume applies)
+  // What the target made of it (for the report): rectangle without a target, trimmed, or a
+  // rectangle it fell back to (and why); its relief; the hinge left at its folds (mm of x).
+  enum class Shape { rectangle, trimmed, fallback } shape = Shape::rectangle;
+  std::string why;
+  double relief_volume = 0;        // mm³ at the design's parameters
+  double hinge_concave = 0, hinge_convex = 0;
 };
 
 struct Program {

@@ -63,6 +63,8 @@ struct Pose {
   glm::dmat3 R{1.0};
   Vec3 t{0, 0, 0};
   Vec3 apply(const Vec3& p) const { return R * p + t; }
+  Pose inverse() const { return {glm::transpose(R), -(glm::transpose(R) * t)}; }
+  Pose then(const Pose& next) const { return {next.R * R, next.R * t + next.t}; }  // next ∘ this
 };
 
 // Paper Eq. 1 in popup90's frame: M_θ(x, y, z) = (x, y − z cos θ, z sin θ); θ in degrees.

@@ -59,4 +59,11 @@ struct VoxelCompare {
 };
 VoxelCompare voxel_compare(const Mesh& a, const Mesh& b, double h);
 
+// Volumes by vertical rays through the centres of an h × h grid over `box` (exact in z, clipped
+// to the box): of A (the union of the meshes `a`), of B, and of A ∩ B.
+struct OverlapVolumes {
+  double a = 0, b = 0, both = 0;
+};
+OverlapVolumes overlap_volumes(const std::vector<const Mesh*>& a, const Mesh& b, const Box3& box, double h);
+
 }  // namespace popup90

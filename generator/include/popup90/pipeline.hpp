@@ -56,11 +56,16 @@ struct RenderOptions {
   bool standalone = false;
   bool force = false;
   bool progress = true;
+  bool verify = false;  // print part: run the fold check into the report
+  bool slice = false;   // print part: slice with prusa-slicer (NAME.gcode) into the report
 };
 struct RenderResult {
   std::string engine;
   std::string scad_path;
   std::string svg_path;  // the flat pattern (print part)
+  std::string threemf_path, report_path;  // NAME.3mf, NAME.report.md (and .json) beside the STL
+  std::optional<FoldCheck> fold;          // with verify
+  std::vector<std::string> slicer_problems;  // with slice: what the slicer complained about
   std::string openscad_version;
   double seconds = 0;  // the engine's time
   MeshReport report;
