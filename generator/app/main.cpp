@@ -165,10 +165,11 @@ int main(int argc, char** argv) {
       std::printf("wrote %s: %s (%s: %.1f s)\n", out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
       if (!r.report_path.empty()) std::printf("wrote %s, %s, %s\n", r.svg_path.c_str(), r.threemf_path.c_str(), r.report_path.c_str());
       for (const auto& l : r.slicer_problems) std::fprintf(stderr, "prusa-slicer: %s\n", l.c_str());
-      if (r.fold && !r.fold->ok()) {
-        for (const auto& c : r.fold->interferences)
+      if (r.verification && !r.verification->ok()) {
+        for (const auto& c : r.verification->fold.interferences)
           std::fprintf(stderr, "%s: %s and %s %s at %.2f degrees\n", design.c_str(), c.a.c_str(), c.b.c_str(),
                        c.crossing ? "cross" : "touch", c.theta);
+        for (const auto& pr : r.verification->print.problems) std::fprintf(stderr, "%s: printability: %s\n", design.c_str(), pr.c_str());
         return kViolations;
       }
       return 0;
@@ -179,7 +180,9 @@ int main(int argc, char** argv) {
       build(p, true);
       FoldCheckOptions fo;
       fo.steps = steps;
-      const FoldCheck fc = verify(p, fo);
+      const Verification vr = verify(p, fo);
+      const FoldCheck& fc = vr.fold;
+      for (const auto& pr : vr.print.problems) std::fprintf(stderr, "%s: printability: %s\n", design.c_str(), pr.c_str());
       for (const auto& c : fc.interferences)
         std::fprintf(stderr, "%s: %s and %s %s at %.2f degrees, near (%.2f, %.2f, %.2f)%s\n", design.c_str(), c.a.c_str(),
                      c.b.c_str(), c.crossing ? "cross" : "touch", c.theta, c.where.x, c.where.y, c.where.z,
@@ -191,9 +194,15 @@ int main(int argc, char** argv) {
         std::printf("%s: folds from 180 to 90 degrees (%d poses): closest %.3f mm, %s and %s%s at %.2f degrees\n",
                     design.c_str(), fc.poses, fc.closest.clearance, fc.closest.a.c_str(), fc.closest.b.c_str(),
                     fc.closest.joined ? " (hinged: outside the hinge zone)" : "", fc.closest.theta);
-      if (fc.ok()) return 0;
-      std::fprintf(stderr, "popup90: %zu pair%s of bodies interfere while folding\n", fc.interferences.size(),
-                   fc.interferences.size() == 1 ? "" : "s");
+      double shortest = 1e300;
+      for (const auto& h : vr.print.hinges)
+        if (h.pieces) shortest = std::min(shortest, h.shortest);
+      std::printf("%s: printability: %zu hinge gaps measured, shortest web piece %.2f mm; %s\n", design.c_str(),
+                  vr.print.hinges.size(), shortest, vr.print.ok() ? "printable" : "NOT printable");
+      if (vr.ok()) return 0;
+      if (!fc.ok())
+        std::fprintf(stderr, "popup90: %zu pair%s of bodies interfere while folding\n", fc.interferences.size(),
+                     fc.interferences.size() == 1 ? "" : "s");
       return kViolations;
     }
     if (*imp) {

@@ -392,7 +392,8 @@ class Builder {
     double x = lo;
     auto gap = [&](double a, double b) {
       if (b - a <= kOverhangTol) return;
-      const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc) - g, y1 = vert ? Expr(yc) + g : Expr(yc + 1.0);
+      // Past the web's lip too: with the slab trimmed away there, a lip left over would be a flap.
+      const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - g, y1 = vert ? Expr(yc + kBlock) + g : Expr(yc + 1.0);
       out.push_back({a, b, y0, y1, "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" +
                                        fmt_len(a) + ", " + fmt_len(b) + "]): no hinge, gap g"});
     };

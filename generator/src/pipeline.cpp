@@ -62,12 +62,20 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   return p;
 }
 
-FoldCheck verify(const Prepared& p, const FoldCheckOptions& o) {
+FoldCheck fold_check(const Prepared& p, const FoldCheckOptions& o) {
   if (!p.engine) throw Error("internal: the design was prepared without a native engine");
   p.engine->rebind(p.program);
   std::vector<PatchBody> bodies;
   for (size_t i = 0; i < p.program.patches.size(); ++i) bodies.push_back({p.program.patches[i].ref, p.engine->eval_patch(i).mesh()});
   return check_fold(p.kin, p.design.print, bodies, o);
+}
+
+Verification verify(const Prepared& p, const FoldCheckOptions& o) {
+  Verification v;
+  v.fold = fold_check(p, o);
+  p.engine->rebind(p.program);
+  v.print = check_printability(p.kin, p.design.print, as_stored(p.engine->print()));
+  return v;
 }
 
 void build(Prepared& p, bool progress) {
@@ -152,9 +160,10 @@ void validate_and_write(const Prepared& p, const RenderOptions& o, const Mesh& c
   write_3mf(r.threemf_path, mesh, p.design.name);
   FabricationReport rep = make_report(p, mesh, r.engine, fs::path(o.stl_path).filename().string());
   if (o.verify) {
-    if (o.progress) std::fprintf(stderr, "popup90: fold check (180 to 90 degrees)\n");
-    rep.fold = verify(p);
-    r.fold = rep.fold;
+    if (o.progress) std::fprintf(stderr, "popup90: fold check (180 to 90 degrees) and printability\n");
+    r.verification = Verification{fold_check(p), check_printability(p.kin, p.design.print, mesh)};
+    rep.fold = r.verification->fold;
+    rep.printability = r.verification->print;
   }
   if (o.slice) {
     if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");

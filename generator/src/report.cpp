@@ -137,6 +137,17 @@ std::string to_json(const FabricationReport& r) {
     for (const auto& c : r.fold->interferences)
       j["fold_check"]["interferences"].push_back({{"a", c.a}, {"b", c.b}, {"theta_deg", c.theta}, {"crossing", c.crossing}});
   }
+  if (r.printability) {
+    auto& pj = j["printability"];
+    pj["ok"] = r.printability->ok();
+    pj["sliver_area_mm2"] = r.printability->sliver_area;
+    pj["acute_corner_tips"] = r.printability->corner_tips;
+    pj["acute_corner_tip_area_mm2"] = r.printability->corner_tip_area;
+    pj["problems"] = r.printability->problems;
+    for (const auto& h : r.printability->hinges)
+      pj["hinges"].push_back({{"name", h.name}, {"y_mm", h.y}, {"length_mm", h.length}, {"shortest_mm", h.shortest},
+                              {"thickness_mm", h.thickness}, {"pieces", h.pieces}});
+  }
   if (r.slice)
     j["slicer"] = {{"slicer", r.slice->slicer}, {"gcode", r.slice->gcode}, {"time", r.slice->time},
                    {"filament_mm", r.slice->filament_mm}, {"filament_g", r.slice->filament_g}};
@@ -178,6 +189,17 @@ std::string to_markdown(const FabricationReport& r) {
       o << "; closest " << num(r.fold->closest.clearance, 3) << " mm between " << r.fold->closest.a << " and " << r.fold->closest.b
         << " at " << num(r.fold->closest.theta, 1) << "°";
     o << ".\n";
+  }
+  if (r.printability) {
+    const auto& pr = *r.printability;
+    double shortest = 1e300, tmin = 1e300, tmax = 0;
+    for (const auto& h : pr.hinges)
+      if (h.pieces) shortest = std::min(shortest, h.shortest), tmin = std::min(tmin, h.thickness), tmax = std::max(tmax, h.thickness);
+    o << "\nPrintability: " << (pr.ok() ? "ok" : std::to_string(pr.problems.size()) + " problem(s)") << "; " << pr.hinges.size()
+      << " hinge gaps measured on the mesh, webs " << num(tmin, 3) << "–" << num(tmax, 3) << " mm thick, shortest piece "
+      << num(shortest, 2) << " mm; strips narrower than the nozzle: " << num(pr.sliver_area, 2) << " mm²; acute corner tips "
+      << pr.corner_tips << " (" << num(pr.corner_tip_area, 2) << " mm²).\n";
+    for (const auto& p : pr.problems) o << "- " << p << "\n";
   }
   if (r.slice)
     o << "\nSliced with " << r.slice->slicer << " (`" << r.slice->gcode << "`): print time " << r.slice->time << ", filament "

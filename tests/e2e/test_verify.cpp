@@ -30,12 +30,43 @@ TEST_CASE("verify: the examples fold from 180 to 90 degrees without collisions")
     INFO(c.out);
     CHECK(c.rc == 0);
     CHECK(c.out.find("folds from 180 to 90 degrees") != std::string::npos);
+    CHECK(c.out.find("printable") != std::string::npos);
+    CHECK(c.out.find("NOT printable") == std::string::npos);
   }
+}
+
+TEST_CASE("verify: printability measures the hinge webs and catches a strip thinner than the nozzle") {
+  // Two siblings 1.2 mm apart: their cut-outs (each widened by g = 0.5) leave 0.2 mm of base between
+  // them, less than the 0.4 mm nozzle. check refuses it; verify --allow-invalid measures the print.
+  const std::string design = "thin_strip.popup.json";
+  write_file_atomic(design, R"({"format": "popup90/1", "name": "thin_strip", "base": {"width": 60, "height": 40, "depth": 30},
+    "components": [{"id": 1, "parent": 0, "fold": "base", "x": 10, "width": 20, "height": 20, "depth": 15},
+                   {"id": 2, "parent": 0, "fold": "base", "x": 31.2, "width": 20, "height": 20, "depth": 15}]})");
+  CHECK(run(std::string(POPUP90_BIN) + " check " + design).rc == 1);
+  const Cmd c = run(std::string(POPUP90_BIN) + " verify --allow-invalid " + design);
+  INFO(c.out);
+  CHECK(c.rc == 1);
+  CHECK(c.out.find("strip of material narrower than the nozzle") != std::string::npos);
+  CHECK(c.out.find("NOT printable") != std::string::npos);
+
+  // The hinge webs of a valid design, measured on its mesh: T_f thick, as long as the hinges.
+  Prepared p = prepare(example("single"));
+  const Verification v = verify(p);
+  CHECK(v.ok());
+  REQUIRE(v.print.hinges.size() == 5);
+  for (const auto& h : v.print.hinges) {
+    CAPTURE(h.name);
+    CHECK(h.thickness == doctest::Approx(p.design.print.T_f).epsilon(1e-4));
+    CHECK(h.pieces >= 1);
+  }
+  // The base fold is cut by component 1 (x 20..60 widened by g): 80 − 41 mm of it is hinge.
+  CHECK(v.print.hinges[0].length == doctest::Approx(80 - 41).epsilon(0.01));
+  CHECK(v.print.hinges[1].length == doctest::Approx(40).epsilon(0.01));
 }
 
 TEST_CASE("verify: a body forced into a neighbour is caught") {
   Prepared p = prepare(example("single"));
-  const FoldCheck good = verify(p);
+  const FoldCheck good = fold_check(p);
   CHECK(good.ok());
   CHECK(good.poses >= 91);
   REQUIRE(good.measured);

@@ -12,6 +12,7 @@
 #include "popup90/kinematics.hpp"
 #include "popup90/mesh.hpp"
 #include "popup90/native_engine.hpp"
+#include "popup90/printability.hpp"
 #include "popup90/target_mesh.hpp"
 
 namespace popup90 {
@@ -45,6 +46,13 @@ struct GenerateOptions {
 // Writes OUT/NAME.scad (and OUT/popup90.scad unless standalone); returns the .scad path.
 std::string generate(const Prepared& p, const GenerateOptions& o);
 
+// What `popup90 verify` (and render --verify) measures.
+struct Verification {
+  FoldCheck fold;
+  Printability print;
+  bool ok() const { return fold.ok() && print.ok(); }
+};
+
 struct RenderOptions {
   std::string stl_path;
   std::string engine = "openscad";  // openscad | native
@@ -64,7 +72,7 @@ struct RenderResult {
   std::string scad_path;
   std::string svg_path;  // the flat pattern (print part)
   std::string threemf_path, report_path;  // NAME.3mf, NAME.report.md (and .json) beside the STL
-  std::optional<FoldCheck> fold;          // with verify
+  std::optional<Verification> verification;  // with verify
   std::vector<std::string> slicer_problems;  // with slice: what the slicer complained about
   std::string openscad_version;
   double seconds = 0;  // the engine's time
@@ -77,8 +85,10 @@ RenderResult render(const Prepared& p, const RenderOptions& o);
 // Throws on options render() would refuse (call it before the expensive prepare()).
 void check_options(const RenderOptions& o);
 
-// The fold check (fold_check.hpp) on the patch bodies the native engine evaluates.
-FoldCheck verify(const Prepared& p, const FoldCheckOptions& o = {});
+// `popup90 verify`: the fold check (fold_check.hpp) on the patch bodies the native engine
+// evaluates, and the printability of the print it renders (printability.hpp).
+FoldCheck fold_check(const Prepared& p, const FoldCheckOptions& o = {});
+Verification verify(const Prepared& p, const FoldCheckOptions& o = {});
 
 // Parses "NAME=VALUE" -D definitions: print parameters go to `overrides`, all are passed on.
 void parse_define(const std::string& def, std::map<std::string, double>& overrides);

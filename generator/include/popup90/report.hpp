@@ -8,6 +8,7 @@
 
 #include "popup90/fold_check.hpp"
 #include "popup90/mesh.hpp"
+#include "popup90/printability.hpp"
 
 namespace popup90 {
 
@@ -46,6 +47,7 @@ struct FabricationReport {
   std::vector<PatchReport> patches;
   std::vector<std::string> notes;
   std::optional<FoldCheck> fold;
+  std::optional<Printability> printability;
   std::optional<SliceEstimate> slice;
 
   double coverage() const { return target_in_base > 0 ? covered / target_in_base : 0; }
