@@ -180,7 +180,8 @@ class Builder {
             fmt_len(fr.y1) + "]; concave fold at y = " + fmt_len(yc) + " hinged to " + patch_name(sup) +
             ", convex fold at y = " + fmt_len(cg.Y_C) + ".";
     const ComponentGeometry& sg = k_.component(sup.component);
-    const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc) - g, y1 = vert ? Expr(yc) + g : Expr(yc + 1.0);
+    // Past the web's lip as well (g ≥ g_f covers the web), so no flap of it is left.
+    const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - g, y1 = vert ? Expr(yc + kBlock) + g : Expr(yc + 1.0);
     if (cg.x1 - sg.x1 > kOverhangTol)
       s.cuts.push_back({sg.x1, cg.x1 + 1.0, y0, y1,
                         "overhang beyond " + patch_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
