@@ -23,6 +23,7 @@ add_library(popup90_core STATIC
   src/native_engine.cpp
   src/openscad_runner.cpp
   src/pipeline.cpp
+  src/previews.cpp
   src/printability.cpp
   src/process.cpp
   src/projection.cpp

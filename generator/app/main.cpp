@@ -95,6 +95,10 @@ int main(int argc, char** argv) {
   ren->add_flag("-q,--quiet", quiet, "no progress output");
   bool slice = false, verify_fold = false;
   ren->add_flag("--slice", slice, "slice the print with prusa-slicer (NAME.gcode; estimates in the report)");
+  bool previews = false;
+  int frames = 0;
+  ren->add_flag("--previews", previews, "PNG previews with openscad: folded at 90 degrees with the target ghosted, at 135, the flat print");
+  ren->add_option("--frames", frames, "with --previews: also N frames of the fold, 180 to 90 degrees (NAME.fold_000.png ...)");
   ren->add_flag("--verify", verify_fold, "run the fold check (popup90 verify) into the report; exit 1 on a collision");
 
   auto* imp = app.add_subcommand("import-layout", "convert the prototype's layout file into a design");
@@ -147,6 +151,8 @@ int main(int argc, char** argv) {
       o.progress = !quiet;
       o.slice = slice;
       o.verify = verify_fold;
+      o.previews = previews || frames > 0;
+      o.frames = frames;
       check_options(o);
       Prepared& p = kept(prepare(design, overrides_of(defines), false, Upto::checks));
       if (int rc = report_violations(p, allow_invalid)) return rc;
@@ -164,6 +170,7 @@ int main(int argc, char** argv) {
       }
       std::printf("wrote %s: %s (%s: %.1f s)\n", out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
       if (!r.report_path.empty()) std::printf("wrote %s, %s, %s\n", r.svg_path.c_str(), r.threemf_path.c_str(), r.report_path.c_str());
+      for (const auto& png : r.pngs) std::printf("wrote %s\n", png.c_str());
       for (const auto& l : r.slicer_problems) std::fprintf(stderr, "prusa-slicer: %s\n", l.c_str());
       if (r.verification && !r.verification->ok()) {
         for (const auto& c : r.verification->fold.interferences)

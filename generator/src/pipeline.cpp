@@ -12,6 +12,7 @@
 #include "popup90/error.hpp"
 #include "popup90/files.hpp"
 #include "popup90/native_engine.hpp"
+#include "popup90/previews.hpp"
 #include "popup90/report.hpp"
 #include "popup90/slicer.hpp"
 #include "popup90/threemf.hpp"
@@ -172,6 +173,7 @@ void validate_and_write(const Prepared& p, const RenderOptions& o, const Mesh& c
     rep.slice->gcode = fs::path(sr.estimate.gcode).filename().string();
     r.slicer_problems = sr.problems;
   }
+  if (o.previews) r.pngs = write_previews(r.scad_path, o.stl_path, {o.openscad, o.frames, o.progress});
   r.report_path = beside(".report.md");
   write_file_atomic(r.report_path, to_markdown(rep));
   write_file_atomic(beside(".report.json"), to_json(rep));
@@ -238,7 +240,8 @@ void check_options(const RenderOptions& o) {
   if (o.engine != "openscad" && o.engine != "native" && o.engine != "wasm")
     throw Error("--engine must be auto, native, openscad or wasm, got " + o.engine);
   if (fs::path(o.stl_path).extension() != ".stl") throw Error(o.stl_path + ": the output must be an .stl file");
-  if ((o.slice || o.verify) && o.part != "print") throw Error("--slice and --verify apply to the print part");
+  if ((o.slice || o.verify || o.previews) && o.part != "print") throw Error("--slice, --verify and --previews apply to the print part");
+  if (o.frames < 0 || o.frames > 1000) throw Error("--frames must be between 0 and 1000");
   if (o.slice && find_prusa_slicer().empty())
     throw Error("--slice: prusa-slicer is not installed (Debian: apt install prusa-slicer), or set POPUP90_PRUSA_SLICER");
 }

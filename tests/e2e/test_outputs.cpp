@@ -106,3 +106,28 @@ TEST_CASE("outputs: the report of a target design: Table 1, coverage, trimmed pa
   CHECK(fs::exists(r.dir / "bunny.3mf"));
   CHECK(rep.find("slicer") == rep.end());
 }
+
+TEST_CASE("outputs: PNG previews (folded with the target ghosted, 135 degrees, flat print) and fold frames") {
+  const Rendered r = render_example("tree", "--previews --frames 3");
+  INFO(r.cmd.out);
+  REQUIRE(r.cmd.rc == 0);
+  std::vector<std::string> images;
+  for (const char* s : {".folded.png", ".135.png", ".print.png", ".fold_000.png", ".fold_001.png", ".fold_002.png"}) {
+    CAPTURE(s);
+    const std::string png = read_text_file((r.dir / (std::string("tree") + s)).string());
+    REQUIRE(png.size() > 24);
+    CHECK(png.compare(1, 3, "PNG") == 0);
+    // IHDR: width and height, big-endian, at bytes 16..23.
+    auto be32 = [&](size_t at) {
+      return (uint32_t(uint8_t(png[at])) << 24) | (uint32_t(uint8_t(png[at + 1])) << 16) | (uint32_t(uint8_t(png[at + 2])) << 8) |
+             uint32_t(uint8_t(png[at + 3]));
+    };
+    CHECK(be32(16) == 1200);
+    CHECK(be32(20) == 900);
+    images.push_back(png);
+  }
+  // Different angles draw different pictures; the first frame is the flat card, the last 90°.
+  CHECK(images[0] != images[1]);
+  CHECK(images[3] != images[5]);
+  CHECK(!fs::exists(r.dir / ".tree.print_preview.scad"));
+}

@@ -66,6 +66,8 @@ struct RenderOptions {
   bool progress = true;
   bool verify = false;  // print part: run the fold check into the report
   bool slice = false;   // print part: slice with prusa-slicer (NAME.gcode) into the report
+  bool previews = false;  // print part: NAME.folded.png, NAME.135.png, NAME.print.png (openscad)
+  int frames = 0;         // with previews: NAME.fold_000.png ... (that many, 180° to 90°)
 };
 struct RenderResult {
   std::string engine;
@@ -74,6 +76,7 @@ struct RenderResult {
   std::string threemf_path, report_path;  // NAME.3mf, NAME.report.md (and .json) beside the STL
   std::optional<Verification> verification;  // with verify
   std::vector<std::string> slicer_problems;  // with slice: what the slicer complained about
+  std::vector<std::string> pngs;             // with previews
   std::string openscad_version;
   double seconds = 0;  // the engine's time
   MeshReport report;
