@@ -39,6 +39,10 @@ target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json 
 # CGAL headers are slow to compile: only native_engine.cpp, target_mesh.cpp and fold_check.cpp include them.
 target_compile_definitions(popup90_core PUBLIC CGAL_HAS_NO_THREADS POPUP90_VERSION="${PROJECT_VERSION}" PRIVATE POPUP90_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(popup90_core PRIVATE -Wall -Wextra)
+# GCC 12 reports "literal" + std::string as overlapping memcpy (GCC bug 105329): a false positive.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(popup90_core PRIVATE -Wno-restrict)
+endif()
 
 add_executable(popup90 app/main.cpp)
 target_link_libraries(popup90 PRIVATE popup90_core CLI11::CLI11)

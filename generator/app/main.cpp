@@ -142,7 +142,6 @@ int main(int argc, char** argv) {
       o.openscad = openscad;
       // The native engine is the fastest on every measured design; it renders the print part.
       o.engine = engine == "auto" ? (part == "print" ? "native" : "openscad") : engine;
-      if (engine == "auto" && !quiet) std::fprintf(stderr, "popup90: engine auto: %s\n", o.engine.c_str());
       o.part = part;
       o.theta = theta;
       o.defines = defines;
@@ -154,6 +153,7 @@ int main(int argc, char** argv) {
       o.previews = previews || frames > 0;
       o.frames = frames;
       check_options(o);
+      if (engine == "auto" && !quiet) std::fprintf(stderr, "popup90: engine auto: %s\n", o.engine.c_str());
       Prepared& p = kept(prepare(design, overrides_of(defines), false, Upto::checks));
       if (int rc = report_violations(p, allow_invalid)) return rc;
       build(p, !quiet);

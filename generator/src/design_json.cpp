@@ -1,6 +1,7 @@
 // Strict reader/writer of *.popup.json (SPEC §2). Every error names the file and the JSON path.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -68,7 +69,10 @@ class Reader {
       }
     }
     for (const auto& k : required)
-      if (!j_.contains(k)) fail("missing required key \"" + k + "\"");
+      if (!j_.contains(k)) {
+        if (path_.empty()) throw Error(file_ + ": missing required key \"" + k + "\"");
+        fail("missing required key \"" + k + "\"");
+      }
   }
   bool has(const std::string& k) const { return j_.contains(k); }
 
@@ -279,6 +283,8 @@ Design parse_design(const std::string& text, const std::string& file) {
 
 Design load_design(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, not a design file");
   if (!in) throw Error(path + ": cannot read the design file");
   std::stringstream ss;
   ss << in.rdbuf();

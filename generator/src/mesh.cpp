@@ -75,15 +75,25 @@ Mesh read_stl(const std::string& path) {
     }
   }
   // ASCII
-  if (data.compare(0, 5, "solid") != 0)
-    throw Error(path + ": not an STL file (neither binary with a matching triangle count nor ASCII 'solid')");
+  if (data.compare(0, 5, "solid") != 0) {
+    if (data.size() < 84) throw Error(path + ": not an STL file (" + std::to_string(data.size()) + " bytes, no 'solid' and shorter than a binary STL header)");
+    uint32_t n;
+    std::memcpy(&n, data.data() + 80, 4);
+    throw Error(path + ": binary STL header says " + std::to_string(n) + " triangles (" + std::to_string(84 + 50ull * n) +
+                " bytes) but the file has " + std::to_string(data.size()) + " bytes: truncated, or not an STL file");
+  }
   std::istringstream in(data);
   std::string tok;
   std::vector<uint32_t> cur;
   while (in >> tok) {
     if (tok == "vertex") {
       Vec3 v;
-      if (!(in >> v.x >> v.y >> v.z)) throw Error(path + ": malformed ASCII STL vertex");
+      for (int k = 0; k < 3; ++k) {
+        std::string num;
+        char* end = nullptr;
+        if (!(in >> num) || (v[k] = std::strtod(num.c_str(), &end), end != num.c_str() + num.size()))
+          throw Error(path + ": malformed ASCII STL vertex (facet " + std::to_string(m.triangles.size() + 1) + ")");
+      }
       finite(v);
       cur.push_back(w.add(v));
     } else if (tok == "endloop") {

@@ -251,7 +251,7 @@ struct NativeEngine::State {
 };
 
 NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target)
-    : st_(new State{&prog, params, {}, target != nullptr, {}, {}}) {
+    : st_(new State{&prog, params, {}, target != nullptr, {}, {}, {}}) {
   if (target) {
     std::vector<ESM::Vertex_index> vs;
     for (const auto& v : target->vertices) vs.push_back(st_->target.add_vertex(P3(v.x, v.y, v.z)));

@@ -32,6 +32,7 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   const std::string path = p.lexically_normal().string();
   const std::string where = d.source_path + ": target.file: " + path;
   std::error_code ec;
+  if (fs::is_directory(p, ec)) throw Error(where + ": is a folder, not a mesh file");
   if (!fs::is_regular_file(p, ec)) throw Error(where + ": no such file");
   const std::string ext = p.extension().string();
   if (ext != ".stl" && ext != ".STL" && ext != ".off" && ext != ".OFF" && ext != ".obj" && ext != ".OBJ" &&
@@ -43,6 +44,15 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   TargetInfo& inf = info ? *info : local;
   inf = TargetInfo{};
   inf.path = path;
+  // STL goes through popup90's own reader first: it says what is wrong with a broken file
+  // (truncated, a count that disagrees with the size, non-finite coordinates).
+  if (ext == ".stl" || ext == ".STL") {
+    try {
+      read_stl(path);
+    } catch (const Error& e) {
+      throw Error(d.source_path + ": target.file: " + e.what());
+    }
+  }
   SM sm;
   // read_polygon_mesh repairs and orients polygon soups where it can (duplicate vertices, ...).
   bool ok = false;
@@ -113,6 +123,14 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   inf.bbox = r.bbox;
   inf.volume = r.volume;
   if (!(r.volume > 0)) throw Error(where + ": the mesh encloses no volume");
+  // The pop-up lives in the base box x [0, U], y [−D, 0], z [0, H] (90° frame).
+  const Box3& b = r.bbox;
+  if (b.max.x <= 0 || b.min.x >= d.base.width || b.max.y <= -d.base.depth || b.min.y >= 0 || b.max.z <= 0 ||
+      b.min.z >= d.base.height)
+    throw Error(where + ": placed, the target (x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" + fmt_len(b.min.y) +
+                ", " + fmt_len(b.max.y) + "], z [" + fmt_len(b.min.z) + ", " + fmt_len(b.max.z) +
+                "]) lies entirely outside the base box (x [0, " + fmt_len(d.base.width) + "], y [-" + fmt_len(d.base.depth) +
+                ", 0], z [0, " + fmt_len(d.base.height) + "]): check target.scale, target.up and target.translate");
   return m;
 }
 
