@@ -125,8 +125,7 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   if (!(r.volume > 0)) throw Error(where + ": the mesh encloses no volume");
   // The pop-up lives in the base box x [0, U], y [−D, 0], z [0, H] (90° frame).
   const Box3& b = r.bbox;
-  if (b.max.x <= 0 || b.min.x >= d.base.width || b.max.y <= -d.base.depth || b.min.y >= 0 || b.max.z <= 0 ||
-      b.min.z >= d.base.height)
+  if (b.max.x < 0 || b.min.x > d.base.width || b.max.y < -d.base.depth || b.min.y > 0 || b.max.z < 0 || b.min.z > d.base.height)
     throw Error(where + ": placed, the target (x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" + fmt_len(b.min.y) +
                 ", " + fmt_len(b.max.y) + "], z [" + fmt_len(b.min.z) + ", " + fmt_len(b.max.z) +
                 "]) lies entirely outside the base box (x [0, " + fmt_len(d.base.width) + "], y [-" + fmt_len(d.base.depth) +
