@@ -11,6 +11,16 @@ endif()
 # Where the paper's reference data lives (never committed): ../shared beside the repository.
 set(POPUP90_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "shared/ folder with the prototype's reference data")
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for everything built here (scripts/test.sh --sanitize).
+option(POPUP90_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(POPUP90_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Fuzz targets (libFuzzer, needs clang): tests/fuzz, run by scripts/fuzz.sh.
+option(POPUP90_FUZZ "build the libFuzzer targets in fuzz/" OFF)
+
 # Before CGAL: CGAL's package config declares BUILD_TESTING OFF if nobody did.
 include(CTest)
 
@@ -26,4 +36,7 @@ add_subdirectory(generator)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(POPUP90_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

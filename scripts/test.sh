@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
 # Builds popup90 and runs every test through ctest.
+#   scripts/test.sh              Release build in build/
+#   scripts/test.sh --sanitize   the same suite built with AddressSanitizer + UBSan in build-asan/
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
-bash scripts/make_targets.sh
 shared=${POPUP90_SHARED:-../shared}
 [ -f "$shared/data/reference/bunny_layout.txt" ] ||
   echo "note: the prototype's reference data is not at $shared/data/reference: reference tests will be SKIPPED"
+if [ "${1:-}" = "--sanitize" ]; then
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON -DPOPUP90_SANITIZE=ON >/dev/null
+  cmake --build build-asan -j "$(nproc)"
+  bash scripts/make_targets.sh
+  # Leaks are errors too; the prepared design the CLI keeps until exit stays reachable.
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # The fold check of every example and the openscad/wasm agreement run unsanitized above; under
+  # the sanitizers they would take most of CI's time for code the other tests cover.
+  ctest --test-dir build-asan -j "$(nproc)" --output-on-failure --no-tests=error -E "verify.examples|targets.engines"
+  exit
+fi
+bash scripts/build.sh
+bash scripts/make_targets.sh
 ctest --test-dir build -j "$(nproc)" --output-on-failure --no-tests=error

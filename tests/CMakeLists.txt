@@ -22,7 +22,7 @@ set_tests_properties(reference.prototype_bunny PROPERTIES SKIP_RETURN_CODE 77
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/reference)
 
 add_executable(popup90_e2e unit/main.cpp e2e/test_render.cpp e2e/test_targets.cpp e2e/test_verify.cpp e2e/test_outputs.cpp
-                           e2e/test_bad_inputs.cpp)
+                           e2e/test_bad_inputs.cpp e2e/test_limits.cpp)
 target_link_libraries(popup90_e2e PRIVATE popup90_core doctest::doctest)
 target_compile_definitions(popup90_e2e PRIVATE ${TEST_DEFS} POPUP90_BIN="$<TARGET_FILE:popup90>")
 add_dependencies(popup90_e2e popup90)
@@ -36,7 +36,7 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "verify.examples|verify: the examples*" "verify.caught|verify: a body forced*" "verify.printability|verify: printability*"
              "outputs.slicer|outputs: every example slices*" "outputs.report_planar|outputs: the report of a planar*"
              "outputs.report_target|outputs: the report of a target*" "outputs.previews|outputs: PNG previews*"
-             "bad_inputs|bad inputs: every case*")
+             "bad_inputs|bad inputs: every case*" "limits.components|limits: 500 components*" "limits.triangles|limits: a target of a million*")
   string(REPLACE "|" ";" pair ${pair})
   list(GET pair 0 name)
   list(GET pair 1 filter)

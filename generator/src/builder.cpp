@@ -20,6 +20,7 @@
 
 #include "popup90/error.hpp"
 #include "popup90/native_engine.hpp"
+#include "popup90/projection.hpp"
 
 namespace popup90 {
 
@@ -148,6 +149,7 @@ class Builder {
   std::map<std::string, Trim> trim_;              // patch module -> what its trimming is made of
   std::map<int, std::vector<NodeP>> outline_;     // component -> its flat solids for outline cuts
   std::map<int, NodeP> outline_cut_;             // component -> its outline cut-out (with filled holes)
+  std::map<std::string, std::vector<Ring>> shadow_;  // trimmed patch module -> its flat shadow
 
   const Expr g = Expr::of(csg::g), g_f = Expr::of(csg::g_f);
 
@@ -388,8 +390,12 @@ class Builder {
     if (hi <= lo) return out;
     // The support's trimmed slab along the fold, on its side (vertical patches run toward +y).
     const double ya = vert ? yc - 4 * kEps : yc + kEps, yb = vert ? yc - kEps : yc + 4 * kEps;
-    const Solid support = eng_.eval(csg::to_flat(sup.kind, sp->pivot, csg::call("trimmed_" + short_name(sup))));
-    const auto cover = x_cover(eng_.intersect(support, eng_.box({{lo - 1, ya, -d_.print.T - 1}, {hi + 1, yb, 1}})));
+    // In 2D, from the support's shadow (computed once per support): a corefinement per child was
+    // a good part of bunny00's build.
+    auto& shadow = shadow_[sp->module];
+    if (shadow.empty())
+      shadow = project_up(eng_.eval(csg::to_flat(sup.kind, sp->pivot, csg::call("trimmed_" + short_name(sup)))).mesh());
+    const auto cover = x_cover_in_strip(shadow, lo - 1, hi + 1, ya, yb);
     double x = lo;
     auto gap = [&](double a, double b) {
       if (b - a <= kOverhangTol) return;

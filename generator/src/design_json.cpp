@@ -36,6 +36,7 @@ double quantize(double v) { return std::round(v * kLengthGrid) / kLengthGrid; }
 namespace {
 
 constexpr double kMaxLength = 100000.0;  // 100 m: anything larger is a typo, not a pop-up
+constexpr size_t kMaxComponents = 1000;   // the checks are quadratic; 500 measured in bench/
 
 std::string describe(const json& j) {
   std::string s = j.dump();
@@ -237,6 +238,8 @@ Design parse_design(const std::string& text, const std::string& file) {
 
   const Reader cs = root.at("components");
   if (!cs.value().is_array()) cs.fail("expected an array of components, got " + describe(cs.value()));
+  if (cs.value().size() > kMaxComponents)
+    cs.fail(std::to_string(cs.value().size()) + " components, more than popup90's limit of " + std::to_string(kMaxComponents));
   std::map<int, size_t> where;
   for (size_t i = 0; i < cs.value().size(); ++i) {
     const Reader c = cs.at(i);

@@ -194,6 +194,42 @@ ESM boolean(const ESM& a, const ESM& b, Bool op) {
   return out;
 }
 
+// A − (B1 ∪ … ∪ Bn): many cuts are united first (balanced; apart ones are only joined) and
+// subtracted in one corefinement. One at a time, every cut re-triangulates the faces it crosses
+// together with all earlier cuts' edges: quadratic, and the exact numbers it leaves in the kept
+// points piled up to 15 GB on 500 components (now 0.14 GB). Cuts that touch face to face can make
+// the union non-manifold: then one at a time after all.
+ESM subtract_all(const ESM& a, std::vector<const ESM*> cuts) {
+  std::erase_if(cuts, [](const ESM* m) { return m->number_of_faces() == 0; });
+  if (cuts.empty()) return a;
+  // A few cuts, or cuts that all overlap each other (the blocks of a sweep), go faster one at a
+  // time: their union would be corefinements of its own.
+  size_t overlaps = 0;
+  if (cuts.size() >= 8) {
+    std::vector<CGAL::Bbox_3> boxes;
+    for (const ESM* m : cuts) boxes.push_back(PMP::bbox(*m));
+    for (size_t i = 0; i < boxes.size() && overlaps <= 2 * cuts.size(); ++i)
+      for (size_t j = i + 1; j < boxes.size(); ++j) overlaps += CGAL::do_overlap(boxes[i], boxes[j]);
+  }
+  if (cuts.size() >= 8 && overlaps <= 2 * cuts.size()) {  // sparse: each meets a couple of others
+    try {
+      std::vector<ESM> level;
+      for (const ESM* m : cuts) level.push_back(*m);
+      while (level.size() > 1) {
+        std::vector<ESM> next;
+        for (size_t i = 0; i + 1 < level.size(); i += 2) next.push_back(boolean(level[i], level[i + 1], Bool::unite));
+        if (level.size() % 2) next.push_back(std::move(level.back()));
+        level = std::move(next);
+      }
+      return boolean(a, level[0], Bool::subtract);
+    } catch (const Error&) {
+    }
+  }
+  ESM r = a;
+  for (const ESM* m : cuts) r = boolean(r, *m, Bool::subtract);
+  return r;
+}
+
 }  // namespace
 
 struct NativeEngine::State {
@@ -356,8 +392,17 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
         break;
       }
       [[fallthrough]];
-    case Op::unite:
-    case Op::subtract: {
+    case Op::subtract:
+      if (n.kids.size() > 2) {
+        std::vector<Solid> keep;  // owns the meshes while they are subtracted
+        for (const auto& k : n.kids) keep.push_back(eval(k));
+        std::vector<const ESM*> cuts;
+        for (size_t i = 1; i < keep.size(); ++i) cuts.push_back(&keep[i].impl().m);
+        r = subtract_all(keep[0].impl().m, cuts);
+        break;
+      }
+      [[fallthrough]];
+    case Op::unite: {
       const Bool op = n.op == Op::unite ? Bool::unite : n.op == Op::intersect ? Bool::intersect : Bool::subtract;
       bool first = true;
       for (const auto& k : n.kids) {
@@ -447,11 +492,13 @@ ESM component_body(NativeEngine& e, const csg::PatchSolid& a, const csg::PatchSo
     return true;
   };
   if (!apart(ca, cb, B) || !apart(cb, ca, A)) return boolean(e.eval(a.body).impl().m, e.eval(b.body).impl().m, Bool::unite);
-  ESM r = boolean(A.impl().m, B.impl().m, Bool::unite);
-  for (const auto& c : ca) r = boolean(r, e.eval(c).impl().m, Bool::subtract);
+  std::vector<Solid> keep;
+  for (const auto& c : ca) keep.push_back(e.eval(c));
   for (const auto& c : cb)
-    if (!has(ca, c)) r = boolean(r, e.eval(c).impl().m, Bool::subtract);
-  return r;
+    if (!has(ca, c)) keep.push_back(e.eval(c));
+  std::vector<const ESM*> cuts;
+  for (const auto& k : keep) cuts.push_back(&k.impl().m);
+  return subtract_all(boolean(A.impl().m, B.impl().m, Bool::unite), cuts);
 }
 }  // namespace
 

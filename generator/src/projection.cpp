@@ -1,5 +1,6 @@
 #include "popup90/projection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -63,6 +64,33 @@ std::vector<Ring> project_up(const Mesh& m, double clean) {
     rings.push_back(std::move(r));
   }
   return rings;
+}
+
+std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0, double y1) {
+  auto pt = [](double x, double y) { return ClipperLib::IntPoint(std::llround(x * kClipperUnitsPerMm), std::llround(y * kClipperUnitsPerMm)); };
+  ClipperLib::Clipper c;
+  for (const Ring& r : rings) {
+    ClipperLib::Path p;
+    for (const auto& q : r) p.push_back(pt(q[0], q[1]));
+    c.AddPath(p, ClipperLib::ptSubject, true);
+  }
+  c.AddPath({pt(x0, y0), pt(x1, y0), pt(x1, y1), pt(x0, y1)}, ClipperLib::ptClip, true);
+  ClipperLib::Paths in;
+  c.Execute(ClipperLib::ctIntersection, in, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  std::vector<std::pair<double, double>> iv;
+  for (const auto& p : in) {
+    if (p.empty() || !ClipperLib::Orientation(p)) continue;
+    ClipperLib::cInt lo = p[0].X, hi = p[0].X;
+    for (const auto& q : p) lo = std::min(lo, q.X), hi = std::max(hi, q.X);
+    iv.emplace_back(lo / kClipperUnitsPerMm, hi / kClipperUnitsPerMm);
+  }
+  std::sort(iv.begin(), iv.end());
+  std::vector<std::pair<double, double>> out;
+  for (const auto& i : iv) {
+    if (!out.empty() && i.first <= out.back().second + 1e-9) out.back().second = std::max(out.back().second, i.second);
+    else out.push_back(i);
+  }
+  return out;
 }
 
 }  // namespace popup90

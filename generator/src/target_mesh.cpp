@@ -2,6 +2,7 @@
 #include "popup90/target_mesh.hpp"
 
 #include <filesystem>
+#include <fstream>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
@@ -46,13 +47,23 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   inf.path = path;
   // STL goes through popup90's own reader first: it says what is wrong with a broken file
   // (truncated, a count that disagrees with the size, non-finite coordinates).
+  size_t faces = 0;  // as the file declares them, before CGAL builds a mesh of them
   if (ext == ".stl" || ext == ".STL") {
     try {
-      read_stl(path);
+      faces = read_stl(path).triangles.size();
     } catch (const Error& e) {
       throw Error(d.source_path + ": target.file: " + e.what());
     }
+  } else if (ext == ".off" || ext == ".OFF") {
+    std::ifstream in(path);
+    std::string word;
+    long long nv = 0, nf = 0;
+    if (in >> word && word.find("OFF") != std::string::npos && in >> nv >> nf && nf > 0) faces = static_cast<size_t>(nf);
   }
+  if (faces > kMaxTargetTriangles)
+    throw Error(where + ": the mesh has " + std::to_string(faces) + " faces, more than popup90's limit of " +
+                std::to_string(kMaxTargetTriangles) + " (about 1 GiB of memory for the exact booleans): simplify it first, "
+                "e.g. with a mesh decimation tool (a pop-up keeps only what its patches reach)");
   SM sm;
   // read_polygon_mesh repairs and orients polygon soups where it can (duplicate vertices, ...).
   bool ok = false;
@@ -69,6 +80,9 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   }
   if (!ok) throw Error(where + ": cannot read the mesh (malformed file or not a polygon mesh)");
   if (sm.number_of_faces() == 0) throw Error(where + ": the mesh has no faces");
+  if (sm.number_of_faces() > kMaxTargetTriangles)
+    throw Error(where + ": the mesh has " + std::to_string(sm.number_of_faces()) + " faces, more than popup90's limit of " +
+                std::to_string(kMaxTargetTriangles) + ": simplify it first, e.g. with a mesh decimation tool");
   for (auto v : sm.vertices()) {
     const auto& q = sm.point(v);
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z()))

@@ -1,6 +1,7 @@
 // The shadow of a closed mesh on z = 0, shared by the outline cut-outs and the flat pattern.
 #pragma once
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "popup90/mesh.hpp"
@@ -15,5 +16,8 @@ using Ring = std::vector<std::array<double, 2>>;
 std::vector<Ring> project_up(const Mesh& m, double clean = 0);
 
 constexpr double kClipperUnitsPerMm = 1e6;
+
+// The x intervals (merged) where the shadow `rings` covers the strip x [x0, x1] × y [y0, y1].
+std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0, double y1);
 
 }  // namespace popup90

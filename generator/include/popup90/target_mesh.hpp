@@ -17,6 +17,10 @@ struct TargetInfo {
   double volume = 0;                 // placed, mm³
 };
 
+// Targets above this many triangles are refused: bunny00 (75k) peaks at ~0.2 GiB, and memory
+// grows with the mesh, so 300k stays within the 1 GiB the benchmark allows.
+constexpr size_t kMaxTargetTriangles = 300000;
+
 // Reads STL (ASCII/binary), OFF, OBJ or PLY, resolved relative to the design file; applies
 // scale, up and translate (SPEC §2). Throws Error saying what is wrong and how much (boundary
 // edges, self-intersecting face pairs, ...) when the mesh does not bound a volume.

@@ -1,0 +1,12 @@
+# libFuzzer targets (clang): the design parser (and the checks it feeds), the prototype-layout
+# importer, the STL reader and the target loader (CGAL's OFF reader and popup90's mesh checks).
+# Built by scripts/fuzz.sh with -DPOPUP90_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "POPUP90_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+foreach(t design layout stl off)
+  add_executable(fuzz_${t} fuzz_${t}.cpp)
+  target_link_libraries(fuzz_${t} PRIVATE popup90_core)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
