@@ -3,7 +3,8 @@
 
 Usage: python3 bench/run.py [--timeout SECONDS] [--repeat N]   (from the repository, after scripts/build.sh)
 Designs: the prototype's bunny (../shared, skipped when absent), Debian libcgal-demo's bunny00.off
-(75k triangles, 10 components), and a synthetic design of 32 components over npm's bunny.
+(75k triangles, 10 components), a synthetic design of 32 components over npm's bunny, and 500 planar
+components (the limits of issue 6; native only).
 Writes bench/RESULTS.md.
 """
 import argparse, json, os, platform, re, statistics, subprocess, sys, tarfile, time
@@ -61,6 +62,18 @@ def designs():
     with open(sp, "w") as f:
         json.dump(syn, f, indent=1)
     out.append(("synthetic (32 components over npm's bunny, 3.7k triangles)", sp))
+    # Limits (issue 6): 500 planar components side by side, each with a step (native only: openscad's
+    # CGAL backend takes hours on 500 cut-outs).
+    comps = []
+    for i in range(250):
+        comps.append({"id": 2 * i + 1, "parent": 0, "fold": "base", "x": 5 + 10 * i, "width": 6, "height": 20, "depth": 15})
+        comps.append({"id": 2 * i + 2, "parent": 2 * i + 1, "fold": "vertical", "x": 1, "width": 4, "height": 6, "depth": 4})
+    many = {"format": "popup90/1", "name": "many500", "base": {"width": 2510, "height": 40, "depth": 30},
+            "print": {"bed": [2600, 200, 250]}, "components": comps}
+    mp = os.path.join(WORK, "many500.popup.json")
+    with open(mp, "w") as f:
+        json.dump(many, f, indent=1)
+    out.append(("limits: 500 planar components", mp))
     return out
 
 
@@ -90,7 +103,7 @@ def main():
         gen = [run([POPUP, "generate", design, "-o", os.path.join(WORK, name, "gen"), "--force"], a.timeout)
                for _ in range(a.repeat)]
         rows.append((title, "generate", statistics.median(g[0] for g in gen), max(g[1] for g in gen), "-", "ok"))
-        for engine in ("native", "wasm", "openscad"):
+        for engine in ("native",) if title.startswith("limits") else ("native", "wasm", "openscad"):
             reps = a.repeat if engine != "openscad" else 1
             res = []
             for _ in range(reps):

@@ -166,6 +166,12 @@ json parse_strict(const std::string& text, const std::string& file) {
     auto pos = what.find("syntax error");
     if (pos != std::string::npos) what = what.substr(pos);
     throw Error(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON: " + what);
+  } catch (const json::exception& e) {
+    // e.g. out_of_range 406, a number beyond double ("1e999"): found by fuzzing (tests/bad/number_overflow).
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    if (what.size() > 120) what = what.substr(0, 117) + "...";
+    throw Error(file + ": invalid JSON: " + what);
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
@@ -23,6 +24,55 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using SM = CGAL::Surface_mesh<K::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 namespace fs = std::filesystem;
+}  // namespace
+
+namespace {
+// Plain OFF is checked before CGAL reads it: face lines must hold integer vertex indices in
+// range (CGAL's scanner converts a negative index to size_t: undefined behaviour, found by
+// fuzzing, tests/bad/off_negative_index.off). Returns the declared face count.
+size_t check_off(const std::string& path, const std::string& where) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) {
+    if (auto h = l.find('#'); h != std::string::npos) l.erase(h);
+    if (l.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(l);
+  }
+  if (lines.empty()) return 0;
+  std::istringstream head(lines[0]);
+  std::string word;
+  head >> word;
+  if (word != "OFF") return 0;  // other variants (COFF, NOFF, ...): CGAL's business
+  size_t at = 1;
+  long long nv = -1, nf = -1;
+  if (!(head >> nv >> nf)) {
+    if (lines.size() < 2) throw Error(where + ": OFF file without vertex and face counts");
+    std::istringstream counts(lines[at++]);
+    if (!(counts >> nv >> nf)) throw Error(where + ": OFF file without vertex and face counts");
+  }
+  if (nv < 0 || nf < 0) throw Error(where + ": OFF counts must not be negative (" + std::to_string(nv) + " vertices, " + std::to_string(nf) + " faces)");
+  if (lines.size() < at + static_cast<size_t>(nv) + static_cast<size_t>(nf))
+    throw Error(where + ": OFF file declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces but has " +
+                std::to_string(lines.size() - at) + " lines of them: truncated");
+  for (long long f = 0; f < nf; ++f) {
+    std::istringstream fl(lines[at + nv + f]);
+    long long k = 0;
+    if (!(fl >> k) || k < 3) throw Error(where + ": OFF face " + std::to_string(f) + " does not start with a vertex count >= 3");
+    for (long long i = 0; i < k; ++i) {
+      std::string tok;
+      long long idx = -1;
+      size_t used = 0;
+      if (!(fl >> tok)) throw Error(where + ": OFF face " + std::to_string(f) + " has fewer than " + std::to_string(k) + " indices");
+      try {
+        idx = std::stoll(tok, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != tok.size() || idx < 0 || idx >= nv)
+        throw Error(where + ": OFF face " + std::to_string(f) + " has vertex index " + tok + " (the file has " + std::to_string(nv) + " vertices)");
+    }
+  }
+  return static_cast<size_t>(nf);
+}
 }  // namespace
 
 Mesh load_target(const Design& d, TargetInfo* info) {
@@ -55,10 +105,7 @@ Mesh load_target(const Design& d, TargetInfo* info) {
       throw Error(d.source_path + ": target.file: " + e.what());
     }
   } else if (ext == ".off" || ext == ".OFF") {
-    std::ifstream in(path);
-    std::string word;
-    long long nv = 0, nf = 0;
-    if (in >> word && word.find("OFF") != std::string::npos && in >> nv >> nf && nf > 0) faces = static_cast<size_t>(nf);
+    faces = check_off(path, where);
   }
   if (faces > kMaxTargetTriangles)
     throw Error(where + ": the mesh has " + std::to_string(faces) + " faces, more than popup90's limit of " +
