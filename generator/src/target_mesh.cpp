@@ -41,7 +41,10 @@ size_t check_off(const std::string& path, const std::string& where) {
   std::istringstream head(lines[0]);
   std::string word;
   head >> word;
-  if (word != "OFF") return 0;  // other variants (COFF, NOFF, ...): CGAL's business
+  // Every header CGAL reads as text OFF (COFF, NOFF, "OFF" with junk after it, ...) has the same
+  // face lines; binary OFF and the dimension-prefixed nOFF / 4OFF are left to CGAL.
+  if (word.find("OFF") == std::string::npos || lines[0].find("BINARY") != std::string::npos || word[0] == 'n' || word[0] == '4')
+    return 0;
   size_t at = 1;
   long long nv = -1, nf = -1;
   if (!(head >> nv >> nf)) {
