@@ -40,6 +40,15 @@ Prepared& kept(Prepared&& p) {
   return *all->back();
 }
 
+// What verify (or render --verify) found wrong, one line each, on stderr.
+void print_problems(const std::string& design, const Verification& v) {
+  for (const auto& pr : v.print.problems) std::fprintf(stderr, "%s: printability: %s\n", design.c_str(), pr.c_str());
+  for (const auto& c : v.fold.interferences)
+    std::fprintf(stderr, "%s: %s and %s %s at %.2f degrees, near (%.2f, %.2f, %.2f)%s\n", design.c_str(), c.a.c_str(),
+                 c.b.c_str(), c.crossing ? "cross" : "touch", c.theta, c.where.x, c.where.y, c.where.z,
+                 c.joined ? " (outside their hinge zone)" : "");
+}
+
 std::map<std::string, double> overrides_of(const std::vector<std::string>& defines) {
   std::map<std::string, double> o;
   for (const auto& d : defines) parse_define(d, o);
@@ -173,10 +182,7 @@ int main(int argc, char** argv) {
       for (const auto& png : r.pngs) std::printf("wrote %s\n", png.c_str());
       for (const auto& l : r.slicer_problems) std::fprintf(stderr, "prusa-slicer: %s\n", l.c_str());
       if (r.verification && !r.verification->ok()) {
-        for (const auto& c : r.verification->fold.interferences)
-          std::fprintf(stderr, "%s: %s and %s %s at %.2f degrees\n", design.c_str(), c.a.c_str(), c.b.c_str(),
-                       c.crossing ? "cross" : "touch", c.theta);
-        for (const auto& pr : r.verification->print.problems) std::fprintf(stderr, "%s: printability: %s\n", design.c_str(), pr.c_str());
+        print_problems(design, *r.verification);
         return kViolations;
       }
       return 0;
@@ -189,11 +195,7 @@ int main(int argc, char** argv) {
       fo.steps = steps;
       const Verification vr = verify(p, fo);
       const FoldCheck& fc = vr.fold;
-      for (const auto& pr : vr.print.problems) std::fprintf(stderr, "%s: printability: %s\n", design.c_str(), pr.c_str());
-      for (const auto& c : fc.interferences)
-        std::fprintf(stderr, "%s: %s and %s %s at %.2f degrees, near (%.2f, %.2f, %.2f)%s\n", design.c_str(), c.a.c_str(),
-                     c.b.c_str(), c.crossing ? "cross" : "touch", c.theta, c.where.x, c.where.y, c.where.z,
-                     c.joined ? " (outside their hinge zone)" : "");
+      print_problems(design, vr);
       if (!fc.measured)
         std::printf("%s: folds from 180 to 90 degrees (%d poses): no two bodies come within %s mm\n", design.c_str(), fc.poses,
                     fmt_len(fo.near).c_str());
