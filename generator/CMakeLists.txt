@@ -14,11 +14,14 @@ add_library(popup90_core STATIC
   src/builder.cpp
   src/calibration.cpp
   src/constraints.cpp
+  src/cleanup.cpp
   src/csg.cpp
   src/design_edit.cpp
   src/design_json.cpp
   src/error.cpp
   src/files.cpp
+  src/json_reader.cpp
+  src/output_set.cpp
   src/threemf.cpp
   src/fold_check.cpp
   src/kinematics.cpp

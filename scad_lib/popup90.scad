@@ -1,4 +1,5 @@
 // LibFile: popup90.scad
+// popup90-hash: 0000000000000000
 //   The OpenSCAD library behind the pop-ups that popup90 generates: patch slabs with hinge webs
 //   and 45° bevels, cut-outs, and the rigid fold motion of paper Eq. 1 (Fujikawa & Ijiri,
 //   "Fabricatable 90° Pop-ups", Pacific Graphics 2023).

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "popup90/design.hpp"
+#include "popup90/process.hpp"
+#include "popup90/profiles.hpp"
 
 namespace popup90::cli {
 
@@ -52,7 +54,7 @@ int watch(const WatchArgs& a);
 struct CalibrateArgs {
   std::string out, T = "1:0.5:3", g_f = "0.1:0.2:0.7", profile, openscad, bed;
   std::optional<double> T_f, g, piece_T, piece_g_f;  // unset: the profile's, else popup90's defaults
-  double width = 24, length = 14, label = 0.4;
+  double width = 24, length = 14, label = 0.4, timeout = kDefaultToolTimeout;
   bool force = false, preview = false, slice = false, quiet = false;
 };
 int calibrate(const CalibrateArgs& a);
@@ -70,5 +72,12 @@ void apply_named_profile(const std::string& name, std::map<std::string, double>&
 // The print parameters of generate, render, check, verify, watch: the -D definitions, then the
 // values of `--profile` where -D did not set them.
 std::map<std::string, double> overrides_of(const std::vector<std::string>& defines, const std::string& profile);
+// The saved profiles, offered as Customizer parameter sets beside a generated file; a profiles
+// file that cannot be read only costs a warning here (it matters only with --profile).
+std::vector<Profile> parameter_set_profiles();
+
+// "popup90: MESSAGE" on stderr, whole (a NUL in it would cut it short) and with other control
+// characters but newlines and tabs escaped.
+void print_error(const std::string& message);
 
 }  // namespace popup90::cli

@@ -25,7 +25,7 @@ const auto len = fmt_short;
 int commit(const Design& d, const std::string& path, bool allow_invalid, const std::string& what) {
   const Kinematics k(d);
   const std::vector<Violation> v = check_constraints(d, k);
-  for (const auto& x : v) std::fprintf(stderr, "%s: %s\n", path.c_str(), x.str().c_str());
+  for (const auto& line : violation_lines(path, v)) std::fprintf(stderr, "%s\n", line.c_str());
   if (!v.empty() && !allow_invalid) {
     std::fprintf(stderr, "popup90: refused: the edit would break %zu constraint%s; %s is unchanged (--allow-invalid writes it anyway)\n",
                  v.size(), v.size() == 1 ? "" : "s", path.c_str());
@@ -38,7 +38,10 @@ int commit(const Design& d, const std::string& path, bool allow_invalid, const s
   return 0;
 }
 
+// Read, change, check and write under the folder's lock: two edits at once both land, one after
+// the other (and each sees the other's result, so they never choose the same new id).
 int edit(const EditArgs& a, const std::function<std::string(Design&)>& change) {
+  const FolderLock lock(a.design);
   Design d = load_design(a.design);
   const std::string what = change(d);
   return commit(d, a.design, a.allow_invalid, what);
@@ -64,6 +67,8 @@ Base parse_base(const std::string& text) {
 }
 
 int init(const InitArgs& a) {
+  const FolderLock lock(a.out);
+  refuse_overwriting_input(a.out, a.target, "the target mesh");
   if (file_exists(a.out) && !a.force) throw Error(a.out + ": exists; not overwriting it (use --force)");
   Design d;
   std::string stem = fs::path(a.out).filename().string();

@@ -24,6 +24,29 @@ std::map<std::string, double> overrides_of(const std::vector<std::string>& defin
   return o;
 }
 
+std::vector<Profile> parameter_set_profiles() {
+  std::string warning;
+  std::vector<Profile> all = profiles_for_parameter_sets(&warning);
+  if (!warning.empty())
+    std::fprintf(stderr, "popup90: warning: %s; the Customizer's parameter sets list only the design's values\n", warning.c_str());
+  return all;
+}
+
+void print_error(const std::string& message) {
+  std::string m = "popup90: ";
+  for (unsigned char c : message) {
+    if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      m += b;
+    } else {
+      m += static_cast<char>(c);
+    }
+  }
+  m += "\n";
+  std::fwrite(m.data(), 1, m.size(), stderr);
+}
+
 int calibrate(const CalibrateArgs& a) {
   Plate plate;
   plate.T = parse_sweep(a.T, "--T");
@@ -52,7 +75,8 @@ int calibrate(const CalibrateArgs& a) {
   CalibrateOptions o;
   o.out_dir = a.out;
   o.openscad = a.openscad;
-  o.profiles = load_profiles();
+  o.profiles = parameter_set_profiles();
+  o.timeout = a.timeout;
   o.force = a.force;
   o.preview = a.preview;
   o.slice = a.slice;

@@ -55,7 +55,7 @@ Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overr
     auto p = std::make_unique<Prepared>(prepare(a.design, overrides, false, Upto::checks));
     u.name = p->design.name;
     if (p->target) u.target = p->target_info.path;
-    for (const auto& v : p->violations) u.lines.push_back(a.design + ": " + v.str());
+    u.lines = violation_lines(a.design, p->violations);
     if (!p->violations.empty()) {
       u.lines.push_back(a.design + ": " + std::to_string(p->violations.size()) + " constraint violation" +
                         (p->violations.size() == 1 ? "" : "s") + "; " + a.out + "/" + u.name + ".scad not updated");
@@ -63,7 +63,10 @@ Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overr
       return u;
     }
     build(*p, isatty(STDERR_FILENO));
-    const std::string scad = generate(*p, {a.out, a.standalone, a.force, load_profiles()});
+    std::string warning;
+    const std::vector<Profile> profiles = profiles_for_parameter_sets(&warning);
+    if (!warning.empty()) u.lines.push_back("warning: " + warning + "; the parameter sets list only the design's values");
+    const std::string scad = generate(*p, {a.out, a.standalone, a.force, profiles}).scad;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const size_t n = p->design.components.size();
     char buf[64];

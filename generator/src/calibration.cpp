@@ -8,6 +8,7 @@
 #include <kainjow/mustache.hpp>
 
 #include "popup90/error.hpp"
+#include "popup90/output_set.hpp"
 #include "popup90/files.hpp"
 #include "popup90/openscad_runner.hpp"
 #include "popup90/previews.hpp"
@@ -72,6 +73,14 @@ std::array<double, 2> Plate::size() const {
 void check_plate(const Plate& p) {
   const PrintParams& f = p.fixed;
   const auto Ts = p.T.values();
+  // Every value a piece is printed with is one popup90 would print a pop-up with.
+  for (const auto& [name, v] : print_values(f))
+    if (const std::string why = print_value_problem(name, v); !why.empty() && name != "nozzle")
+      throw Error((name == "T" ? "--piece-T" : name == "g_f" ? "--piece-g_f" : "--" + name) + ": " + why);
+  for (double t : Ts)
+    if (const std::string why = print_value_problem("T", t); !why.empty()) throw Error("--T: " + why);
+  for (double g : p.g_f.values())
+    if (const std::string why = print_value_problem("g_f", g); !why.empty()) throw Error("--g_f: " + why);
   const double T_min = std::min(*std::min_element(Ts.begin(), Ts.end()), f.T);
   if (!(f.T_f > 0) || f.T_f >= T_min)
     throw Error("T_f = " + fmt_short(f.T_f) + " must be between 0 and the thinnest T, " + fmt_short(T_min));
@@ -112,41 +121,62 @@ std::string emit_calibration_scad(const Plate& p) {
 
 CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
   check_plate(p);
-  ensure_directory(o.out_dir);
-  const fs::path dir(o.out_dir);
-  CalibrateResult r;
-  r.scad = (dir / "calibrate.scad").string();
-  r.stl = (dir / "calibrate.stl").string();
-  write_library(o.out_dir, o.force);
-  write_generated(r.scad, emit_calibration_scad(p), o.force);
+  // All outputs or none, every refusal before the render (output_set.hpp).
+  OutputSet out(o.out_dir, {});
+  const bool force = o.force;
+  const auto generated = [force](const std::string& path, const std::string& text) {
+    check_generated_file(path, text, force);
+  };
+  out.plan("popup90.scad", generated);
+  out.plan("calibrate.scad", generated);
   const PrintParams& f = p.fixed;
   std::vector<Profile> sets{{"plate", print_values(f)}};
   sets.insert(sets.end(), o.profiles.begin(), o.profiles.end());
-  write_parameter_sets((dir / "calibrate.json").string(), sets, {"T", "T_f", "g", "g_f"}, o.force);
+  const std::string json = out.final_path("calibrate.json");
+  out.plan_merged(
+      "calibrate.json",
+      [=](const std::optional<std::string>& old) { return parameter_sets_text(old, json, sets, {"T", "T_f", "g", "g_f"}, force); },
+      [force](const std::string& path, const std::string& text) { check_parameter_sets_file(path, text, force); });
+  out.plan("calibrate.stl");
+  if (o.slice) out.plan("calibrate.gcode");
+  if (o.preview) out.plan("calibrate.png");
+  Openscad os = find_openscad(o.openscad);  // the CLI: the wasm build has no fonts for the labels
+  os.timeout = o.timeout;
 
-  const Openscad os = find_openscad(o.openscad);  // the CLI: the wasm build has no fonts for the labels
+  CalibrateResult r;
+  r.scad = out.final_path("calibrate.scad");
+  r.stl = out.final_path("calibrate.stl");
   r.openscad_version = os.label();
-  if (o.progress)
-    std::fprintf(stderr, "popup90: rendering %s (%zu pieces) with %s\n", r.scad.c_str(), p.pieces(), r.openscad_version.c_str());
-  const Mesh mesh = as_stored(render_to_mesh(os, r.scad, {}, (dir / ".calibrate.openscad.stl").string(), o.progress, &r.seconds));
-  r.report = analyze(mesh);
-  const auto fail = [&](const std::string& why) { throw Error(r.stl + ": " + why + "; not written"); };
-  if (!r.report.closed_manifold()) fail("the plate is not closed and manifold: " + r.report.summary());
-  if (r.report.components != p.pieces())
-    fail("the plate has " + std::to_string(r.report.components) + " pieces, expected " + std::to_string(p.pieces()));
-  const Box3& b = r.report.bbox;
-  if (std::fabs(b.min.z) > 1e-4) fail("the plate does not sit on the bed (z min = " + fmt_len(b.min.z) + ")");
-  if (b.max.x - b.min.x > f.bed[0] + 1e-6 || b.max.y - b.min.y > f.bed[1] + 1e-6) fail("the plate does not fit the bed");
-  write_stl_binary(r.stl, mesh);
-  if (o.slice) {
-    if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");
-    r.slice = slice_with_prusa(r.stl, (dir / "calibrate.gcode").string());
-  }
-  if (o.preview) {
-    r.png = (dir / "calibrate.png").string();
-    if (o.progress) std::fprintf(stderr, "popup90: preview %s\n", r.png.c_str());
-    // Folded part way, so the picture shows what the pieces are for.
-    preview_png(r.scad, r.png, {"-D", "fold=50", "--camera=0,0,0,60,0,30,0"}, o.openscad);
+  try {
+    write_file_atomic(out.staged("popup90.scad"), scad_library_file());
+    const std::string scad = out.staged("calibrate.scad"), stl = out.staged("calibrate.stl");
+    write_file_atomic(scad, emit_calibration_scad(p));
+    if (o.progress)
+      std::fprintf(stderr, "popup90: rendering %s (%zu pieces) with %s\n", r.scad.c_str(), p.pieces(), r.openscad_version.c_str());
+    const Mesh mesh = as_stored(render_to_mesh(os, scad, {}, out.scratch("calibrate.openscad.stl"), o.progress, &r.seconds));
+    r.report = analyze(mesh);
+    const auto fail = [&](const std::string& why) { throw Error(r.stl + ": " + why + "; not written"); };
+    if (!r.report.closed_manifold()) fail("the plate is not closed and manifold: " + r.report.summary());
+    if (r.report.components != p.pieces())
+      fail("the plate has " + std::to_string(r.report.components) + " pieces, expected " + std::to_string(p.pieces()));
+    const Box3& b = r.report.bbox;
+    if (std::fabs(b.min.z) > 1e-4) fail("the plate does not sit on the bed (z min = " + fmt_len(b.min.z) + ")");
+    if (b.max.x - b.min.x > f.bed[0] + 1e-6 || b.max.y - b.min.y > f.bed[1] + 1e-6) fail("the plate does not fit the bed");
+    write_stl_binary(stl, mesh);
+    if (o.slice) {
+      if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");
+      r.slice = slice_with_prusa(stl, out.staged("calibrate.gcode"), o.timeout);
+      r.slice->estimate.gcode = out.final_path("calibrate.gcode");
+    }
+    if (o.preview) {
+      r.png = out.final_path("calibrate.png");
+      if (o.progress) std::fprintf(stderr, "popup90: preview %s\n", r.png.c_str());
+      // Folded part way, so the picture shows what the pieces are for.
+      preview_png(scad, out.staged("calibrate.png"), {"-D", "fold=50", "--camera=0,0,0,60,0,30,0"}, o.openscad, o.timeout);
+    }
+    r.files = out.commit();
+  } catch (const Error& e) {
+    throw Error(out.unstaged(e.what()));
   }
   return r;
 }

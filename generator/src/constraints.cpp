@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "popup90/error.hpp"
 
@@ -18,6 +19,19 @@ const char* to_string(Rule r) {
     case Rule::sliver: return "sliver";
   }
   return "?";
+}
+
+std::vector<std::string> violation_lines(const std::string& file, const std::vector<Violation>& v, size_t max) {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < v.size() && i < max; ++i) out.push_back(file + ": " + v[i].str());
+  if (v.size() > max) {
+    std::map<std::string, size_t> by_rule;
+    for (size_t i = max; i < v.size(); ++i) by_rule[to_string(v[i].rule)]++;
+    std::string rest;
+    for (const auto& [rule, n] : by_rule) rest += (rest.empty() ? "" : ", ") + std::to_string(n) + " " + rule;
+    out.push_back(file + ": ... and " + std::to_string(v.size() - max) + " more (" + rest + ")");
+  }
+  return out;
 }
 
 std::string Violation::str() const {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "popup90/error.hpp"
+#include "popup90/json_reader.hpp"
 
 namespace popup90 {
 
@@ -48,12 +49,12 @@ FoldRef parse_fold_ref(const Design& d, const std::string& text) {
   if (text == "base") return {0, FoldKind::base};
   const auto dot = text.find('.');
   const std::string id = text.substr(0, dot), kind = dot == std::string::npos ? "" : text.substr(dot + 1);
-  const bool digits = !id.empty() && id.size() < 10 && id.find_first_not_of("0123456789") == std::string::npos;
-  if (!digits || (kind != "vertical" && kind != "horizontal"))
-    throw Error("\"" + text + "\": expected a fold: base, ID.vertical (the foot of V(ID)) or ID.horizontal (the back of H(ID))");
-  const int n = std::stoi(id);
-  if (!d.find(n)) throw Error("\"" + text + "\": component " + id + " is not in " + d.source_path);
-  return {n, kind == "vertical" ? FoldKind::vertical : FoldKind::horizontal};
+  const bool digits = !id.empty() && id.size() <= 10 && id.find_first_not_of("0123456789") == std::string::npos;
+  const long long n = digits ? std::stoll(id) : 0;
+  if (!digits || n > kMaxComponentId || (kind != "vertical" && kind != "horizontal"))
+    throw Error(quote_text(text) + ": expected a fold: base, ID.vertical (the foot of V(ID)) or ID.horizontal (the back of H(ID))");
+  if (!d.find(static_cast<int>(n))) throw Error(quote_text(text) + ": component " + id + " is not in " + d.source_path);
+  return {static_cast<int>(n), kind == "vertical" ? FoldKind::vertical : FoldKind::horizontal};
 }
 
 std::vector<Span> free_spans(const Design& d, const Kinematics& k, FoldRef f) {
@@ -107,9 +108,13 @@ int add_component(Design& d, FoldRef f, const Placement& p) {
   // kept, even where the component reaches past its parent's end (allowed: it overlaps the fold).
   if (!p.at && c.width <= span.length()) x = std::clamp(x, span.x0, span.x1 - c.width);
   c.x = quantize(x);
+  // The next id after the largest; past the largest id a design may hold (1e9), the smallest free one.
   int top = 0;
   for (const auto& o : d.components) top = std::max(top, o.id);
   c.id = top + 1;
+  if (top >= kMaxComponentId)
+    for (c.id = 1; d.find(c.id); ++c.id) {
+    }
   d.components.push_back(c);
   return c.id;
 }

@@ -13,6 +13,8 @@
 
 #include "popup90/design.hpp"
 #include "popup90/error.hpp"
+#include "popup90/files.hpp"
+#include "popup90/json_reader.hpp"
 
 namespace popup90 {
 
@@ -61,18 +63,47 @@ void set_print_values(PrintParams& p, const std::map<std::string, double>& value
     if (double* x = print_param(p, n)) *x = v;
 }
 
+namespace {
+struct Range {
+  double min, max;
+  const char* what;
+};
+const std::map<std::string, Range>& ranges() {
+  static const std::map<std::string, Range> r{{"T", {0.2, 20, "patch thickness"}},
+                                              {"T_f", {0.05, 10, "hinge web thickness"}},
+                                              {"g", {0.05, 20, "gap between patches that are not hinged"}},
+                                              {"g_f", {0.05, 20, "hinge gap"}},
+                                              {"nozzle", {0.1, 3, "nozzle diameter"}}};
+  return r;
+}
+}  // namespace
+
+std::string print_value_problem(const std::string& name, double v) {
+  const auto it = ranges().find(name);
+  if (it == ranges().end()) return "";
+  const Range& r = it->second;
+  if (!std::isfinite(v)) return "must be a finite number of mm (the " + std::string(r.what) + ")";
+  if (v < r.min)
+    return fmt_exact(v) + " mm is below " + fmt_exact(r.min) + " mm, the smallest " + r.what + " popup90 makes";
+  if (v > r.max) return fmt_exact(v) + " mm is above " + fmt_exact(r.max) + " mm, the largest " + r.what + " popup90 makes";
+  return "";
+}
+
+void check_print_params(const PrintParams& p, const std::string& where) {
+  for (const auto& [name, v] : print_values(p))
+    if (const std::string why = print_value_problem(name, v); !why.empty()) throw Error(where + name + ": " + why);
+  if (p.T_f >= p.T)
+    throw Error(where + "T_f = " + fmt_len(p.T_f) + " must be less than T = " + fmt_len(p.T) +
+                " (the hinge web is the top of the patch)");
+}
+
 double quantize(double v) { return std::round(v * kLengthGrid) / kLengthGrid; }
 
 namespace {
 
 constexpr double kMaxLength = 100000.0;  // 100 m: anything larger is a typo, not a pop-up
 constexpr size_t kMaxComponents = 1000;   // the checks are quadratic; 500 measured in bench/
-
-std::string describe(const json& j) {
-  std::string s = j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
-}
+constexpr size_t kMaxDesignBytes = 64u << 20;
 
 // Walks one JSON value with its path; errors carry "file: path: message".
 class Reader {
@@ -90,7 +121,7 @@ class Reader {
   Reader at(size_t i) const { return Reader(j_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
 
   void expect_object(const std::set<std::string>& allowed, const std::set<std::string>& required) const {
-    if (!j_.is_object()) fail("expected an object, got " + describe(j_));
+    if (!j_.is_object()) fail("expected an object, got " + describe_json(j_));
     for (auto it = j_.begin(); it != j_.end(); ++it) {
       if (!allowed.count(it.key())) {
         std::string list;
@@ -108,29 +139,29 @@ class Reader {
   bool has(const std::string& k) const { return j_.contains(k); }
 
   double number() const {
-    if (!j_.is_number()) fail("expected a number, got " + describe(j_));
+    if (!j_.is_number()) fail("expected a number, got " + describe_json(j_));
     const double v = j_.get<double>();
     if (!std::isfinite(v)) fail("number is not finite");
     return v;
   }
   double length(bool allow_zero_or_negative = false) const {
     const double v = number();
-    if (!allow_zero_or_negative && v <= 0) fail("must be > 0, got " + describe(j_));
-    if (std::fabs(v) > kMaxLength) fail("is " + describe(j_) + " mm, more than the limit of 100000 mm");
+    if (!allow_zero_or_negative && v <= 0) fail("must be > 0, got " + describe_json(j_));
+    if (std::fabs(v) > kMaxLength) fail("is " + describe_json(j_) + " mm, more than the limit of 100000 mm");
     return v;
   }
   long integer(long min) const {
-    if (!j_.is_number_integer()) fail("expected an integer, got " + describe(j_));
+    if (!j_.is_number_integer()) fail("expected an integer, got " + describe_json(j_));
     const auto v = j_.get<long long>();
-    if (v < min || v > 1000000000) fail("must be an integer >= " + std::to_string(min) + ", got " + describe(j_));
+    if (v < min || v > kMaxComponentId) fail("must be an integer >= " + std::to_string(min) + ", got " + describe_json(j_));
     return static_cast<long>(v);
   }
   std::string string() const {
-    if (!j_.is_string()) fail("expected a string, got " + describe(j_));
+    if (!j_.is_string()) fail("expected a string, got " + describe_json(j_));
     return j_.get<std::string>();
   }
   std::array<double, 3> vec3(bool positive) const {
-    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers, got " + describe(j_));
+    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers, got " + describe_json(j_));
     std::array<double, 3> r{};
     for (size_t i = 0; i < 3; ++i) r[i] = at(i).length(!positive);
     return r;
@@ -142,75 +173,12 @@ class Reader {
   const std::string& file_;
 };
 
-// Parses text, rejecting duplicate keys (nlohmann keeps the last one silently).
-json parse_strict(const std::string& text, const std::string& file) {
-  struct Frame {
-    bool array;
-    size_t index = 0;
-    std::string key;
-    std::set<std::string> keys;
-  };
-  std::vector<Frame> st;
-  auto path = [&]() {
-    std::string p;
-    for (size_t i = 0; i + 1 < st.size(); ++i) {
-      if (st[i].array) p += "[" + std::to_string(st[i].index) + "]";
-      else p += (p.empty() ? "" : ".") + st[i].key;
-    }
-    return p;
-  };
-  auto element_done = [&]() {
-    if (!st.empty() && st.back().array) st.back().index++;
-  };
-  json::parser_callback_t cb = [&](int, json::parse_event_t ev, json& parsed) {
-    switch (ev) {
-      case json::parse_event_t::object_start: st.push_back(Frame{false, 0, {}, {}}); break;
-      case json::parse_event_t::array_start: st.push_back(Frame{true, 0, {}, {}}); break;
-      case json::parse_event_t::key: {
-        const std::string k = parsed.get<std::string>();
-        if (!st.back().keys.insert(k).second) {
-          std::string p = path();
-          throw Error(file + ": " + (p.empty() ? "" : p + ".") + k + ": duplicate key");
-        }
-        st.back().key = k;
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        st.pop_back();
-        element_done();
-        break;
-      case json::parse_event_t::value: element_done(); break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(text, cb);
-  } catch (const json::parse_error& e) {
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') line++, col = 1;
-      else col++;
-    }
-    std::string what = e.what();
-    auto pos = what.find("syntax error");
-    if (pos != std::string::npos) what = what.substr(pos);
-    throw Error(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON: " + what);
-  } catch (const json::exception& e) {
-    // e.g. out_of_range 406, a number beyond double ("1e999"): found by fuzzing (tests/bad/number_overflow).
-    std::string what = e.what();
-    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
-    if (what.size() > 120) what = what.substr(0, 117) + "...";
-    throw Error(file + ": invalid JSON: " + what);
-  }
-}
-
 FoldKind parse_fold(const Reader& r) {
   const std::string s = r.string();
   if (s == "base") return FoldKind::base;
   if (s == "vertical") return FoldKind::vertical;
   if (s == "horizontal") return FoldKind::horizontal;
-  r.fail("must be \"base\", \"vertical\" or \"horizontal\", got \"" + s + "\"");
+  r.fail("must be \"base\", \"vertical\" or \"horizontal\", got " + quote_text(s));
 }
 
 std::string stem_of(const std::string& path) {
@@ -225,17 +193,24 @@ std::string stem_of(const std::string& path) {
 }  // namespace
 
 Design parse_design(const std::string& text, const std::string& file) {
-  const json j = parse_strict(text, file);
+  JsonLimits limits;
+  limits.arrays["components"] = {kMaxComponents, "components"};
+  const json j = parse_json_strict(text, file, limits);
   const Reader root(j, "", file);
   if (!j.is_object()) throw Error(file + ": expected a JSON object at the top level");
   root.expect_object({"format", "name", "base", "target", "print", "components"}, {"format", "base", "components"});
   Design d;
   d.source_path = file;
   if (root.at("format").string() != "popup90/1")
-    root.at("format").fail("unsupported format \"" + root.at("format").string() + "\" (expected \"popup90/1\")");
+    root.at("format").fail("unsupported format " + quote_text(root.at("format").string()) + " (expected \"popup90/1\")");
   d.name = root.has("name") ? root.at("name").string() : stem_of(file);
+  const Reader& named = root.has("name") ? root.at("name") : root;
   if (d.name.empty() || d.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
-    (root.has("name") ? root.at("name") : root).fail("name \"" + d.name + "\" must be letters, digits, '_' or '-' (it names the output files)");
+    named.fail("name " + quote_text(d.name) + " must be letters, digits, '_' or '-' (it names the output files)");
+  // NAME.fold_000.png, the longest output name, must fit the file systems' 255 bytes.
+  if (d.name.size() > kMaxNameLength)
+    named.fail("name of " + std::to_string(d.name.size()) + " characters, more than " + std::to_string(kMaxNameLength) +
+               " (it names the output files)");
 
   const Reader b = root.at("base");
   b.expect_object({"width", "height", "depth"}, {"width", "height", "depth"});
@@ -250,7 +225,7 @@ Design parse_design(const std::string& text, const std::string& file) {
     if (t.has("scale")) tg.scale = t.at("scale").length();
     if (t.has("up")) {
       const std::string up = t.at("up").string();
-      if (up != "z" && up != "y") t.at("up").fail("must be \"z\" or \"y\", got \"" + up + "\"");
+      if (up != "z" && up != "y") t.at("up").fail("must be \"z\" or \"y\", got " + quote_text(up));
       tg.up = up[0];
     }
     if (t.has("translate")) tg.translate = t.at("translate").vec3(false);
@@ -260,7 +235,11 @@ Design parse_design(const std::string& text, const std::string& file) {
   if (root.has("print")) {
     const Reader p = root.at("print");
     p.expect_object({"T", "T_f", "g", "g_f", "nozzle", "bed"}, {});
-    auto opt = [&](const char* k, double& v) { if (p.has(k)) v = p.at(k).length(); };
+    auto opt = [&](const char* k, double& v) {
+      if (!p.has(k)) return;
+      v = p.at(k).length();
+      if (const std::string why = print_value_problem(k, v); !why.empty()) p.at(k).fail(why);
+    };
     opt("T", d.print.T);
     opt("T_f", d.print.T_f);
     opt("g", d.print.g);
@@ -273,7 +252,7 @@ Design parse_design(const std::string& text, const std::string& file) {
   }
 
   const Reader cs = root.at("components");
-  if (!cs.value().is_array()) cs.fail("expected an array of components, got " + describe(cs.value()));
+  if (!cs.value().is_array()) cs.fail("expected an array of components, got " + describe_json(cs.value()));
   if (cs.value().size() > kMaxComponents)
     cs.fail(std::to_string(cs.value().size()) + " components, more than popup90's limit of " + std::to_string(kMaxComponents));
   std::map<int, size_t> where;
@@ -321,13 +300,8 @@ Design parse_design(const std::string& text, const std::string& file) {
 }
 
 Design load_design(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, not a design file");
-  if (!in) throw Error(path + ": cannot read the design file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_design(ss.str(), path);
+  // A 1000-component design is about 150 KB; anything near this is not a design.
+  return parse_design(read_text_file(path, kMaxDesignBytes), path);
 }
 
 namespace {

@@ -1,67 +1,256 @@
 #include "popup90/files.hpp"
 
+#include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <map>
+#include <thread>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "popup90/cleanup.hpp"
 #include "popup90/error.hpp"
 
 namespace popup90 {
 
 namespace fs = std::filesystem;
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot read: " + std::strerror(errno));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+namespace {
+
+std::string what_is(const struct stat& st) {
+  if (S_ISDIR(st.st_mode)) return "is a folder, not a file";
+  if (S_ISFIFO(st.st_mode)) return "is a FIFO (named pipe), not a file";
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return "is a device, not a file";
+  if (S_ISSOCK(st.st_mode)) return "is a socket, not a file";
+  return "is not a regular file";
+}
+
+std::string errno_text(int e) { return std::strerror(e); }
+
+// Writes all of `data` to fd; false on an error (errno set).
+bool write_all(int fd, const char* data, size_t n) {
+  while (n > 0) {
+    const ssize_t w = write(fd, data, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += w, n -= static_cast<size_t>(w);
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string file_problem(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) == 0) return S_ISREG(st.st_mode) ? "" : what_is(st);
+  const int e = errno;
+  if (e == ELOOP) return "is a symbolic link loop";
+  if (e == ENOENT) {
+    struct stat l {};
+    if (lstat(path.c_str(), &l) == 0 && S_ISLNK(l.st_mode)) {
+      std::error_code ec;
+      return "is a symbolic link to a missing file (" + fs::read_symlink(path, ec).string() + ")";
+    }
+    return "no such file";
+  }
+  if (e == EACCES) return "cannot be read: permission denied";
+  if (e == ENOTDIR) return "no such file (a part of the path is not a folder)";
+  return "cannot be read: " + errno_text(e);
+}
+
+std::string read_text_file(const std::string& path, size_t max_bytes) {
+  if (const std::string why = file_problem(path); !why.empty()) throw Error(path + ": " + why);
+  // O_NONBLOCK: if the file was swapped for a FIFO since, open must not wait for a writer.
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw Error(path + ": cannot read: " + errno_text(errno));
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    close(fd);
+    throw Error(path + ": " + what_is(st));
+  }
+  if (static_cast<unsigned long long>(st.st_size) > max_bytes) {
+    close(fd);
+    throw Error(path + ": " + std::to_string(st.st_size) + " bytes, more than popup90 reads for this file (" +
+                std::to_string(max_bytes) + ")");
+  }
+  std::string out;
+  out.reserve(static_cast<size_t>(st.st_size));
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      close(fd);
+      throw Error(path + ": cannot read: " + errno_text(e));
+    }
+    if (n == 0) break;
+    out.append(buf, static_cast<size_t>(n));
+    if (out.size() > max_bytes) {
+      close(fd);
+      throw Error(path + ": more than " + std::to_string(max_bytes) + " bytes, more than popup90 reads for this file");
+    }
+  }
+  close(fd);
+  return out;
 }
 
 bool file_exists(const std::string& path) {
-  std::error_code ec;
-  return fs::exists(path, ec);
+  struct stat st {};
+  return stat(path.c_str(), &st) == 0;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat x {}, y {};
+  return stat(a.c_str(), &x) == 0 && stat(b.c_str(), &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+}
+
+void refuse_overwriting_input(const std::string& path, const std::string& input, const std::string& role) {
+  if (!input.empty() && same_file(path, input))
+    throw Error(path + ": is " + role + " (" + input + "); popup90 never writes over its input: choose another output folder or name");
+}
+
+std::string resolve_links(const std::string& path) {
+  fs::path p(path);
+  for (int hops = 0;; ++hops) {
+    struct stat l {};
+    if (lstat(p.c_str(), &l) != 0 || !S_ISLNK(l.st_mode)) return p.string();
+    if (hops == 40) throw Error(path + ": is a symbolic link loop");
+    std::error_code ec;
+    const fs::path to = fs::read_symlink(p, ec);
+    if (ec) throw Error(path + ": cannot read the symbolic link: " + ec.message());
+    p = to.is_absolute() ? to : (p.parent_path() / to);
+  }
+}
+
+std::string folder_of(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  return parent.empty() ? "." : parent.string();
 }
 
 void ensure_directory(const std::string& dir) {
   if (dir.empty()) return;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw Error(dir + ": cannot create the output folder: " + ec.message());
+  if (ec || !fs::is_directory(dir)) throw Error(dir + ": cannot create the output folder: " + (ec ? ec.message() : "a file is in the way"));
 }
 
-std::string temp_path_beside(const std::string& path) {
-  const fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(getpid()))).string();
+std::string temp_name_in(const std::string& dir) {
+  static std::atomic<unsigned> counter{0};
+  return (fs::path(dir) / (".popup90-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".tmp")).string();
 }
 
-void rename_into_place(const std::string& from, const std::string& to) {
-  if (std::rename(from.c_str(), to.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(from.c_str());
-    throw Error(to + ": cannot write: " + why);
+void remove_stale_temps(const std::string& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    long pid = 0;
+    unsigned k = 0;
+    int used = 0;
+    if (std::sscanf(n.c_str(), ".popup90-%ld-%u.tmp%n", &pid, &k, &used) != 2 || static_cast<size_t>(used) != n.size()) continue;
+    if (pid <= 0 || pid == getpid() || kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);  // a popup90 that was killed (SIGKILL) left it
   }
+}
+
+void replace_with(const std::string& tmp, const std::string& path) {
+  const std::string real = resolve_links(path);
+  auto fail = [&](const std::string& why) {
+    unlink(tmp.c_str());
+    throw Error(path + ": " + why);
+  };
+  struct stat st {};
+  const bool exists = stat(real.c_str(), &st) == 0;
+  if (exists && !S_ISREG(st.st_mode)) fail(what_is(st) + "; not replacing it");
+  if (exists) chmod(tmp.c_str(), st.st_mode & 07777);
+  const bool linked = exists && st.st_nlink > 1;
+  if (!linked) {
+    if (std::rename(tmp.c_str(), real.c_str()) == 0) return;
+    if (errno != EXDEV) fail("cannot write: " + errno_text(errno));
+  }
+  // A hard-linked file is rewritten in place, so every name sees the change; a link's target on
+  // another file system gets its own temporary copy there. The complete text is in `tmp` until then.
+  const std::string content = read_text_file(tmp);
+  if (linked) {
+    const int fd = open(real.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+    if (fd < 0 || !write_all(fd, content.data(), content.size()) || fsync(fd) != 0) {
+      const int e = errno;
+      if (fd >= 0) close(fd);
+      throw Error(path + ": cannot write: " + errno_text(e) + " (the complete new text is in " + tmp + ")");
+    }
+    close(fd);
+    unlink(tmp.c_str());
+    return;
+  }
+  unlink(tmp.c_str());
+  write_file_atomic(real, content);
 }
 
 void write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = temp_path_beside(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write: " + std::strerror(errno));
-    out << content;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw Error(path + ": cannot write (disk full?)");
-    }
+  const std::string real = resolve_links(path);
+  struct stat st {};
+  if (stat(real.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) throw Error(path + ": " + what_is(st) + "; not replacing it");
+  TrackedPath tmp(temp_name_in(folder_of(real)));
+  const int fd = open(tmp.path().c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw Error(path + ": cannot write: " + errno_text(errno));
+  if (!write_all(fd, content.data(), content.size()) || fsync(fd) != 0) {
+    const int e = errno;
+    close(fd);
+    throw Error(path + ": cannot write: " + errno_text(e) + (e == ENOSPC ? " (disk full)" : ""));
   }
-  rename_into_place(tmp, path);
+  close(fd);
+  replace_with(tmp.path(), real);
+  tmp.release();
+}
+
+namespace {
+// Folders this process holds locked, and how often (flock does not nest across descriptors).
+std::map<std::pair<unsigned long long, unsigned long long>, int>& held() {
+  static std::map<std::pair<unsigned long long, unsigned long long>, int> h;
+  return h;
+}
+}  // namespace
+
+FolderLock::FolderLock(const std::string& path, double seconds) {
+  const std::string dir = folder_of(resolve_links(path));
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) return;  // no folder: nothing in it to change under our feet
+  if (fd < 0) throw Error(dir + ": cannot open the folder to lock it: " + errno_text(errno));
+  struct stat st {};
+  fstat(fd, &st);
+  key_[0] = st.st_dev, key_[1] = st.st_ino;
+  if (held()[{key_[0], key_[1]}]++ > 0) {
+    close(fd);  // already ours
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (errno != EWOULDBLOCK && errno != EINTR) break;  // no locks on this file system: go on unlocked
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds) {
+      close(fd);
+      held().erase({key_[0], key_[1]});
+      throw Error(path + ": another popup90 has kept its folder locked for " + fmt_short(seconds) + " s; try again");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  fd_ = fd;
+}
+
+FolderLock::~FolderLock() {
+  if (key_[0] == 0 && key_[1] == 0) return;  // nothing was locked
+  auto it = held().find({key_[0], key_[1]});
+  if (it != held().end() && --it->second == 0) held().erase(it);
+  if (fd_ >= 0) close(fd_);  // releases the lock
 }
 
 }  // namespace popup90

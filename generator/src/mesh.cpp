@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <tuple>
 #include <sstream>
 #include <unordered_map>
 
@@ -74,8 +75,10 @@ Mesh read_stl(const std::string& path) {
       return m;
     }
   }
-  // ASCII
-  if (data.compare(0, 5, "solid") != 0) {
+  // ASCII, unless it only starts like it: binary STL headers often begin with "solid" too, and
+  // then a wrong triangle count must be said as such (text has no NUL bytes).
+  const bool text = data.compare(0, 5, "solid") == 0 && data.find('\0', 0) == std::string::npos;
+  if (!text) {
     if (data.size() < 84) throw Error(path + ": not an STL file (" + std::to_string(data.size()) + " bytes, no 'solid' and shorter than a binary STL header)");
     uint32_t n;
     std::memcpy(&n, data.data() + 80, 4);
@@ -125,7 +128,25 @@ Mesh as_stored(const Mesh& m) {
     }
     if (r[0] != r[1] && r[1] != r[2] && r[0] != r[2]) out.triangles.push_back(r);
   }
-  return out;
+  // Canonical order (vertices by coordinates, each triangle from its smallest vertex, triangles
+  // sorted): the same solid gives the same bytes whatever order an engine produced it in.
+  std::vector<uint32_t> order(out.vertices.size()), rank(out.vertices.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    const Vec3 &p = out.vertices[a], &q = out.vertices[b];
+    return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z);
+  });
+  Mesh c;
+  c.vertices.reserve(order.size());
+  for (uint32_t i = 0; i < order.size(); ++i) rank[order[i]] = i, c.vertices.push_back(out.vertices[order[i]]);
+  c.triangles.reserve(out.triangles.size());
+  for (const auto& t : out.triangles) {
+    std::array<uint32_t, 3> r{rank[t[0]], rank[t[1]], rank[t[2]]};
+    std::rotate(r.begin(), std::min_element(r.begin(), r.end()), r.end());  // keeps the orientation
+    c.triangles.push_back(r);
+  }
+  std::sort(c.triangles.begin(), c.triangles.end());
+  return c;
 }
 
 void write_stl_binary(const std::string& path, const Mesh& m) {

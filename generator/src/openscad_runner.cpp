@@ -38,7 +38,8 @@ namespace {
 void probe(Openscad& o, const std::string& what) {
   std::vector<std::string> v = o.command;
   v.push_back("--version");
-  const Captured c = capture(v, [](const Captured&) {});
+  const Captured c = capture(v, {}, kProbeTimeout);
+  if (c.timed_out) throw Error(what + ": " + timeout_text("openscad --version", kProbeTimeout));
   const auto pos = c.out.find("version ");
   if (c.status != 0 || pos == std::string::npos)
     throw Error(what + ": does not answer --version like openscad (exit " + std::to_string(c.status) + ": " +
@@ -46,7 +47,8 @@ void probe(Openscad& o, const std::string& what) {
   o.version = last_line(c.out.substr(pos + 8));
   std::vector<std::string> h = o.command;
   h.push_back("--help");
-  const Captured help = capture(h, [](const Captured&) {});
+  const Captured help = capture(h, {}, kProbeTimeout);
+  if (help.timed_out) throw Error(what + ": " + timeout_text("openscad --help", kProbeTimeout));
   o.manifold = help.out.find("--backend") != std::string::npos && help.out.find("anifold") != std::string::npos;
 }
 }  // namespace
@@ -91,9 +93,10 @@ OpenscadRun run_openscad(const Openscad& o, std::vector<std::string> args, bool 
     if (stage.size() > 60) stage = stage.substr(0, 57) + "...";
     std::fprintf(stderr, "\r\033[K  %s: %5.1f s  %s", o.label().c_str(), now.seconds, stage.c_str());
     drew = true;
-  });
+  }, o.timeout);
   if (drew) std::fprintf(stderr, "\r\033[K");
   OpenscadRun r;
+  r.timed_out = c.timed_out;
   r.exit_code = c.status;
   r.seconds = c.seconds;
   r.log = c.out;
@@ -115,6 +118,7 @@ Mesh render_to_mesh(const Openscad& o, const std::string& scad, const std::vecto
     std::remove(tmp_stl.c_str());
     throw Error(why);
   };
+  if (run.timed_out) fail(scad + ": " + timeout_text(o.label(), o.timeout));
   if (run.exit_code != 0 || !run.problems.empty()) {
     std::string msg = "openscad failed on " + scad + " (exit " + std::to_string(run.exit_code) + ")";
     for (const auto& l : run.problems) msg += "\n  " + l;

@@ -9,6 +9,7 @@
 
 #include "popup90/error.hpp"
 #include "popup90/files.hpp"
+#include "popup90/json_reader.hpp"
 
 namespace popup90 {
 
@@ -17,18 +18,26 @@ using nlohmann::json;
 
 namespace {
 
+// Profiles and parameter sets are small: bounded like designs, duplicate keys refused.
 json parse_json_file(const std::string& path) {
-  try {
-    return json::parse(read_text_file(path));
-  } catch (const json::exception& e) {
-    throw Error(path + ": not valid JSON: " + e.what());
-  }
+  JsonLimits limits;
+  limits.depth = 8;
+  return parse_json_strict(read_text_file(path, 16u << 20), path, limits);
 }
 
 void check_value(const std::string& where, const std::string& key, double v) {
   if (std::find(print_param_names().begin(), print_param_names().end(), key) == print_param_names().end())
-    throw Error(where + ": unknown print parameter \"" + key + "\" (a profile sets T, T_f, g, g_f, nozzle)");
-  if (!std::isfinite(v) || v <= 0 || v > 100) throw Error(where + ": " + key + " must be a length in (0, 100] mm");
+    throw Error(where + ": unknown print parameter " + quote_text(key) + " (a profile sets T, T_f, g, g_f, nozzle)");
+  if (const std::string why = print_value_problem(key, v); !why.empty()) throw Error(where + ": " + key + ": " + why);
+}
+
+// A profile's values over popup90's defaults must make a print: T_f below T.
+void check_applied(const std::string& where, const std::map<std::string, double>& values) {
+  PrintParams applied;
+  set_print_values(applied, values);
+  if (applied.T_f >= applied.T)
+    throw Error(where + ": T_f = " + fmt_exact(applied.T_f) + " must be less than T = " + fmt_exact(applied.T) +
+                (values.count("T") ? "" : " (popup90's default)"));
 }
 
 std::vector<Profile> profiles_of(const json& j, const std::string& path) {
@@ -38,19 +47,20 @@ std::vector<Profile> profiles_of(const json& j, const std::string& path) {
     if (k != "profiles") throw Error(path + ": unknown key \"" + k + "\" (expected only \"profiles\")");
   std::vector<Profile> out;
   for (const auto& [name, values] : j["profiles"].items()) {
-    const std::string where = path + ": profiles." + name;
     try {
       check_profile_name(name);
     } catch (const Error& e) {
-      throw Error(where + ": " + e.what());
+      throw Error(path + ": profiles." + quote_text(name, 64) + ": " + e.what());
     }
+    const std::string where = path + ": profiles." + name;
     if (!values.is_object()) throw Error(where + ": expected an object of print parameters");
     Profile p{name, {}};
     for (const auto& [key, v] : values.items()) {
       if (!v.is_number()) throw Error(where + "." + key + ": expected a number (mm)");
-      check_value(where + "." + key, key, v.get<double>());
+      check_value(where, key, v.get<double>());
       p.values[key] = v.get<double>();
     }
+    check_applied(where, p.values);
     out.push_back(std::move(p));
   }
   return out;
@@ -63,8 +73,6 @@ void store(const std::vector<Profile>& all, const std::string& path) {
     for (const auto& [k, x] : p.values) v[k] = x;
     j["profiles"][p.name] = v;
   }
-  const std::string dir = fs::path(path).parent_path().string();
-  ensure_directory(dir);
   write_file_atomic(path, j.dump(2) + "\n");
 }
 
@@ -90,12 +98,21 @@ void check_profile_name(const std::string& name) {
   if (name == "design") throw Error("\"design\" names the design's own values among the Customizer's parameter sets; choose another profile name");
   for (unsigned char c : name)
     if (c < 0x20 || c == 0x7f || c == '"' || c == '\\' || c == '/')
-      throw Error("profile name \"" + name + "\": no control characters, quotes or slashes");
+      throw Error("profile name " + quote_text(name, 64) + ": no control characters, quotes or slashes");
 }
 
 std::vector<Profile> load_profiles(const std::string& path) {
-  if (!file_exists(path)) return {};
+  if (!file_exists(path) && file_problem(path) == "no such file") return {};
   return profiles_of(parse_json_file(path), path);
+}
+
+std::vector<Profile> profiles_for_parameter_sets(std::string* warning) {
+  try {
+    return load_profiles();
+  } catch (const Error& e) {
+    if (warning) *warning = e.what();
+    return {};
+  }
 }
 
 Profile find_profile(const std::string& name, const std::string& path) {
@@ -112,20 +129,20 @@ Profile save_profile(const Profile& p, const std::string& path) {
   check_profile_name(p.name);
   if (p.values.empty()) throw Error("profile " + p.name + ": give at least one value (--T, --T_f, --g, --g_f, --nozzle)");
   for (const auto& [k, v] : p.values) check_value("profile " + p.name, k, v);
+  ensure_directory(folder_of(resolve_links(path)));
+  const FolderLock lock(path);  // two saves at once both land
   auto all = load_profiles(path);
   auto it = std::find_if(all.begin(), all.end(), [&](const Profile& q) { return q.name == p.name; });
   if (it == all.end()) it = all.insert(all.end(), Profile{p.name, {}});
   for (const auto& [k, v] : p.values) it->values[k] = v;
-  PrintParams applied;  // over popup90's defaults
-  set_print_values(applied, it->values);
-  if (applied.T_f >= applied.T)
-    throw Error("profile " + p.name + ": T_f = " + fmt_exact(applied.T_f) + " must be less than T = " + fmt_exact(applied.T));
+  check_applied("profile " + p.name, it->values);
   const Profile stored = *it;
   store(all, path);
   return stored;
 }
 
 void delete_profile(const std::string& name, const std::string& path) {
+  const FolderLock lock(path);
   auto all = load_profiles(path);
   const auto it = std::find_if(all.begin(), all.end(), [&](const Profile& q) { return q.name == name; });
   if (it == all.end()) find_profile(name, path);  // throws, naming the saved ones
@@ -137,24 +154,70 @@ void apply_profile(const Profile& p, std::map<std::string, double>& overrides) {
   for (const auto& [k, v] : p.values) overrides.emplace(k, v);
 }
 
-void write_parameter_sets(const std::string& path, const std::vector<Profile>& sets, const std::vector<std::string>& keys,
-                          bool force) {
+namespace {
+// Why `j` is not a parameter sets file popup90 wrote ("" when it is one): only OpenSCAD's keys and
+// ours, and recognisably ours: our list of sets, or (OpenSCAD 2025 drops unknown keys when the
+// Customizer saves a set) our "design" set.
+std::string not_ours(const json& j) {
+  if (!j.is_object()) return "it is not a JSON object";
+  for (const auto& [k, v] : j.items())
+    if (k != "fileFormatVersion" && k != "parameterSets" && k != "popup90-sets")
+      return "it has the key " + quote_text(k) + ", which neither OpenSCAD nor popup90 writes there";
+  if (!j.contains("parameterSets") || !j["parameterSets"].is_object()) return "it has no \"parameterSets\" object";
+  for (const auto& [k, v] : j["parameterSets"].items())
+    if (!v.is_object()) return "its parameter set " + quote_text(k) + " is not an object";
+  if (j.contains("popup90-sets")) {
+    if (!j["popup90-sets"].is_array()) return "its \"popup90-sets\" is not a list";
+    for (const auto& n : j["popup90-sets"])
+      if (!n.is_string()) return "its \"popup90-sets\" lists something other than names";
+    return "";
+  }
+  return j["parameterSets"].contains("design") ? "" : "popup90 did not write it (no \"popup90-sets\", no \"design\" set)";
+}
+
+json parse_sets(const std::string& path, const std::string& text) {
+  JsonLimits limits;
+  limits.depth = 8;
+  limits.string = 65536;
+  return parse_json_strict(text, path, limits);
+}
+}  // namespace
+
+void check_parameter_sets_file(const std::string& path, const std::string& text, bool force) {
+  if (force) return;
+  std::string why;
+  try {
+    why = not_ours(parse_sets(path, text));
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  if (!why.empty())
+    throw Error(path + ": exists and is not popup90's parameter sets file (" + why +
+                "); not writing over it (use --force to replace it, or choose another output folder)");
+}
+
+std::string parameter_sets_text(const std::optional<std::string>& old, const std::string& path,
+                                const std::vector<Profile>& sets, const std::vector<std::string>& keys, bool force) {
   json j = json::object();
-  if (file_exists(path)) {
+  if (old) {
+    check_parameter_sets_file(path, *old, force);
     try {
-      j = json::parse(read_text_file(path));
-      if (!j.is_object() || (j.contains("parameterSets") && !j["parameterSets"].is_object())) throw Error("");
-    } catch (const std::exception&) {
-      if (!force)
-        throw Error(path + ": exists and is not an OpenSCAD parameter sets file; not overwriting it (use --force)");
-      j = json::object();
+      j = parse_sets(path, *old);
+    } catch (const Error&) {
+      j = json::object();  // forced over a file that is not JSON
     }
+    if (!not_ours(j).empty() && !(j.is_object() && j.contains("parameterSets") && j["parameterSets"].is_object()))
+      j = json::object();  // forced: replaced, unless it is someone's parameter sets (then merged)
   }
   json& all = j["parameterSets"];
   if (!all.is_object()) all = json::object();
-  if (j.contains("popup90-sets") && j["popup90-sets"].is_array())
+  std::vector<std::string> earlier{"design"};  // ours without a list: OpenSCAD 2025 dropped it
+  if (j.contains("popup90-sets") && j["popup90-sets"].is_array()) {
+    earlier.clear();
     for (const auto& n : j["popup90-sets"])
-      if (n.is_string()) all.erase(n.get<std::string>());
+      if (n.is_string()) earlier.push_back(n.get<std::string>());
+  }
+  for (const auto& n : earlier) all.erase(n);
   json ours = json::array();
   for (const auto& p : sets) {
     json v = json::object();
@@ -165,7 +228,7 @@ void write_parameter_sets(const std::string& path, const std::vector<Profile>& s
   }
   j["popup90-sets"] = ours;
   j["fileFormatVersion"] = "1";
-  write_file_atomic(path, j.dump(4) + "\n");
+  return j.dump(4) + "\n";
 }
 
 }  // namespace popup90

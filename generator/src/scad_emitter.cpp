@@ -16,7 +16,8 @@ namespace popup90 {
 
 namespace {
 
-constexpr const char* kHashTag = "// popup90-hash: ";
+// At the start of a line: a design file name written into a comment cannot forge it.
+constexpr const char* kHashTag = "\n// popup90-hash: ";
 constexpr const char* kPlaceholder = "0000000000000000";
 
 std::string num(double v) { return csg::Expr(v).scad(); }
@@ -109,7 +110,18 @@ std::string hex(uint64_t v) {
 }  // namespace
 
 const std::string& scad_library_text() {
-  static const std::string lib = resources::kScadLibrary;
+  // Inlined into a standalone file: without the library's own hash line.
+  static const std::string lib = [] {
+    std::string t = resources::kScadLibrary;
+    const std::string tag = std::string(kHashTag) + kPlaceholder;
+    if (const auto pos = t.find(tag); pos != std::string::npos) t.erase(pos, tag.size());
+    return t;
+  }();
+  return lib;
+}
+
+const std::string& scad_library_file() {
+  static const std::string lib = stamp_hash(resources::kScadLibrary);
   return lib;
 }
 
@@ -124,25 +136,19 @@ std::string stamp_hash(const std::string& text) {
 
 bool is_generated_by_popup90(const std::string& text) { return text.find(kHashTag) != std::string::npos; }
 
-void write_generated(const std::string& path, const std::string& text, bool force) {
-  if (file_exists(path) && !force) {
-    const std::string old = read_text_file(path);
-    if (old == text) return;
-    if (!is_generated_by_popup90(old))
-      throw Error(path + ": exists and was not written by popup90; not overwriting it (use --force)");
-    if (!is_unedited(old))
-      throw Error(path + ": was edited since popup90 wrote it; not overwriting it (use --force, or keep your copy elsewhere)");
-  }
-  write_file_atomic(path, text);
+void check_generated_file(const std::string& path, const std::string& text, bool force) {
+  if (force) return;
+  if (!is_generated_by_popup90(text))
+    throw Error(path + ": exists and was not written by popup90 (or by an older one, without a content hash); "
+                "not overwriting it (use --force)");
+  if (!is_unedited(text))
+    throw Error(path + ": was edited since popup90 wrote it; not overwriting it (use --force, or keep your copy elsewhere)");
 }
 
-void write_library(const std::string& out_dir, bool force) {
-  // The library is ours: refresh it unless the user turned it into their own file.
-  const std::string lib = (std::filesystem::path(out_dir) / "popup90.scad").string();
-  if (!file_exists(lib) || force || read_text_file(lib).find("LibFile: popup90.scad") != std::string::npos)
-    write_file_atomic(lib, scad_library_text());
-  else
-    throw Error(lib + ": exists and is not popup90's library; not overwriting it (use --force)");
+std::string comment_text(const std::string& s) {
+  std::string o;
+  for (unsigned char c : s) o += (c < 0x20 || c >= 0x7f) ? '?' : static_cast<char>(c);
+  return o;
 }
 
 bool is_unedited(const std::string& text) {
@@ -170,7 +176,7 @@ std::string emit_scad(const csg::Program& prog, const ScadOptions& opt) {
   if (ident.empty() || std::isdigit(static_cast<unsigned char>(ident[0]))) ident = "p_" + ident;
   d.set("ident", ident);
   d.set("version", std::string(POPUP90_VERSION));
-  d.set("source", opt.source);
+  d.set("source", comment_text(opt.source));
   d.set("summary", opt.summary);
   d.set("hash", std::string(kPlaceholder));
   d.set("T", num(prog.defaults.T));

@@ -12,6 +12,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -24,6 +25,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include "popup90/error.hpp"
+#include "popup90/files.hpp"
 
 namespace popup90 {
 
@@ -165,12 +167,12 @@ Mesh read_target(const Design& d, TargetInfo* info) {
   if (!d.target) throw Error("internal: read_target on a design without target");
   const Target& t = *d.target;
   fs::path p(t.file);
-  if (p.is_relative()) p = fs::path(d.source_path).parent_path() / p;
+  // Beside the design file itself: a design opened through a symbolic link finds its own target.
+  if (p.is_relative()) p = fs::path(resolve_links(d.source_path)).parent_path() / p;
   const std::string path = p.lexically_normal().string();
   const std::string where = d.source_path + ": target.file: " + path;
   std::error_code ec;
-  if (fs::is_directory(p, ec)) throw Error(where + ": is a folder, not a mesh file");
-  if (!fs::is_regular_file(p, ec)) throw Error(where + ": no such file");
+  if (const std::string why = file_problem(path); !why.empty()) throw Error(where + ": " + why);
   const std::string ext = p.extension().string();
   if (ext != ".stl" && ext != ".STL" && ext != ".off" && ext != ".OFF" && ext != ".obj" && ext != ".OBJ" &&
       ext != ".ply" && ext != ".PLY")
@@ -247,6 +249,32 @@ Mesh read_target(const Design& d, TargetInfo* info) {
   if (!pairs.empty())
     throw Error(where + ": the mesh intersects itself: " + std::to_string(pairs.size()) +
                 " pairs of faces cross (repair it, e.g. with a mesh-repair tool, before using it as a target)");
+  // Shells inside other shells (internal cavities, and solids inside them or inside another
+  // solid) are removed: a pop-up shows the outside of the model, and nested shells make the
+  // booleans fail or run for minutes.
+  {
+    auto cc = sm.add_property_map<SM::Face_index, std::size_t>("f:popup90_cc", 0).first;
+    const std::size_t shells = PMP::connected_components(sm, cc);
+    if (shells > 1) {
+      std::vector<std::size_t> levels;
+      auto volume_of = sm.add_property_map<SM::Face_index, std::size_t>("f:popup90_volume", 0).first;
+      PMP::volume_connected_components(
+          sm, volume_of,
+          CGAL::parameters::face_connected_component_map(cc).nesting_levels(std::ref(levels)).do_orientation_tests(false));
+      std::vector<std::size_t> inner;
+      for (std::size_t i = 0; i < levels.size(); ++i)
+        if (levels[i] > 0) inner.push_back(i);
+      if (!inner.empty()) {
+        PMP::remove_connected_components(sm, inner, cc);
+        sm.collect_garbage();
+        inf.repairs.push_back("removed " + std::to_string(inner.size()) + " inner shell" + (inner.size() == 1 ? "" : "s") +
+                              " (internal cavities, or solids inside the model)");
+      }
+      sm.remove_property_map(volume_of);
+      PMP::orient_to_bound_a_volume(sm);  // every remaining shell outward
+    }
+    sm.remove_property_map(cc);
+  }
   if (!PMP::is_outward_oriented(sm)) {
     PMP::reverse_face_orientations(sm);
     inf.repairs.push_back("reversed the face orientation (it was inside out)");

@@ -6,7 +6,9 @@
 
 #include <zip.h>
 
+#include "popup90/cleanup.hpp"
 #include "popup90/error.hpp"
+#include "popup90/files.hpp"
 
 namespace popup90 {
 
@@ -64,7 +66,8 @@ const char* kRels =
 }  // namespace
 
 void write_3mf(const std::string& path, const Mesh& m, const std::string& title) {
-  const std::string tmp = path + ".tmp";
+  const TrackedPath tmp_file(temp_name_in(folder_of(path)));
+  const std::string& tmp = tmp_file.path();
   const std::string model = model_xml(m, title);
   int err = 0;
   zip_t* z = zip_open(tmp.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
@@ -73,7 +76,9 @@ void write_3mf(const std::string& path, const Mesh& m, const std::string& title)
     zip_source_t* src = zip_source_buffer(z, text.data(), text.size(), 0);  // text outlives zip_close
     const zip_int64_t at = src ? zip_file_add(z, name, src, ZIP_FL_ENC_UTF_8 | ZIP_FL_OVERWRITE) : -1;
     // Deflate at level 1: a tenth of the time of the default level, for a few percent in size.
-    if (at < 0 || zip_set_file_compression(z, static_cast<zip_uint64_t>(at), ZIP_CM_DEFLATE, 1) < 0) {
+    // A fixed time (1980-01-01, the first a zip can hold): the same mesh gives the same bytes.
+    if (at < 0 || zip_set_file_compression(z, static_cast<zip_uint64_t>(at), ZIP_CM_DEFLATE, 1) < 0 ||
+        zip_file_set_mtime(z, static_cast<zip_uint64_t>(at), 315532800, 0) < 0) {
       if (src && at < 0) zip_source_free(src);
       const std::string why = zip_strerror(z);
       zip_discard(z);
@@ -91,9 +96,7 @@ void write_3mf(const std::string& path, const Mesh& m, const std::string& title)
     std::filesystem::remove(tmp);
     throw Error(path + ": cannot write the 3MF archive: " + why);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(path + ": cannot move the 3MF archive into place: " + ec.message());
+  replace_with(tmp, path);
 }
 
 }  // namespace popup90

@@ -152,7 +152,9 @@ TEST_CASE("tune: a calibration plate that cannot be printed is refused, nothing 
     std::string args, message;
   } bad[] = {
       {"--T 1:0.5:6", "does not fit the bed"},
-      {"--T 0.1:0.1:0.5", "T_f = 0.2 must be between 0 and the thinnest T, 0.1"},
+      {"--T 0.2:0.1:0.5", "T_f = 0.2 must be between 0 and the thinnest T, 0.2"},
+      {"--T 0.1:0.1:0.5", "--T: 0.1 mm is below 0.2 mm, the smallest patch thickness popup90 makes"},
+      {"--T_f 1e-320", "--T_f: 1e-320 mm is below 0.05 mm, the smallest hinge web thickness popup90 makes"},
       {"--g_f 0.1:0.01:0.7", "more than 12 values"},
       {"--g_f 0.7:0.1:0.1", "need FROM <= TO and a STEP > 0"},
       {"--T two", "expected FROM:STEP:TO"},
@@ -259,6 +261,6 @@ TEST_CASE("tune: a profile round-trips and changes the generated parameters and 
   c = run("POPUP90_PROFILES=" + (profiles.parent_path() / "none.json").string() + " " + bin + " generate " + example("single") +
           " -o " + plain.string());
   CHECK(c.rc == 2);
-  CHECK(c.out.find("single.json: exists and is not an OpenSCAD parameter sets file") != std::string::npos);
+  CHECK(c.out.find("single.json: exists and is not popup90's parameter sets file") != std::string::npos);
   CHECK(read_text_file(sets.string()) == "not json");
 }

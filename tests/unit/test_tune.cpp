@@ -64,14 +64,19 @@ TEST_SUITE("tune") {
     CHECK_THROWS_AS(check_profile_name("a/b"), Error);
 
     const std::string sets = (dir / "x.json").string();
-    write_parameter_sets(sets, {{"design", {{"T", 2.0}}}, p}, {"T", "g_f"}, false);
+    const auto write_parameter_sets = [](const std::string& path, const std::vector<Profile>& sets,
+                                         const std::vector<std::string>& keys) {
+      const std::optional<std::string> old = file_exists(path) ? std::optional(read_text_file(path)) : std::nullopt;
+      write_file_atomic(path, parameter_sets_text(old, path, sets, keys, false));
+    };
+    write_parameter_sets(sets, {{"design", {{"T", 2.0}}}, p}, {"T", "g_f"});
     auto j = nlohmann::json::parse(read_text_file(sets));
     CHECK(j["parameterSets"]["pla-ish"] == nlohmann::json{{"T", "2.4"}, {"g_f", "0.3"}});  // T_f not among the keys
     j["parameterSets"]["mine"] = {{"T", "9"}};
     write_file_atomic(sets, j.dump());
     delete_profile("pla-ish", path);
     CHECK(load_profiles(path).empty());
-    write_parameter_sets(sets, {{"design", {{"T", 2.5}}}}, {"T"}, false);
+    write_parameter_sets(sets, {{"design", {{"T", 2.5}}}}, {"T"});
     j = nlohmann::json::parse(read_text_file(sets));
     CHECK(j["parameterSets"].size() == 2);  // design and mine; pla-ish was ours and is gone
     CHECK(j["parameterSets"]["design"]["T"] == "2.5");

@@ -47,6 +47,7 @@ struct CalibrateOptions {
   bool preview = false;           // also calibrate.png
   bool slice = false;             // also calibrate.gcode (PrusaSlicer, templates/prusaslicer-tpu.ini)
   bool progress = true;
+  double timeout = kDefaultToolTimeout;  // seconds each tool may run (0: no limit)
 };
 struct CalibrateResult {
   std::string scad, stl, png;
@@ -54,6 +55,7 @@ struct CalibrateResult {
   MeshReport report;
   std::string openscad_version;
   double seconds = 0;  // openscad's time
+  std::vector<std::string> files;  // every file written
 };
 // Writes OUT/calibrate.scad, OUT/popup90.scad and OUT/calibrate.json, renders OUT/calibrate.stl
 // with openscad and keeps it only if it is one closed manifold per piece, on the bed and within

@@ -28,4 +28,9 @@ std::vector<HingePiece> hinge_pieces(const Kinematics& k, const PrintParams& p, 
 
 std::vector<Violation> check_constraints(const Design& d, const Kinematics& k);
 
+// The violations as lines "FILE: component 7: minimum height: ...", at most `max` of them and then
+// one line counting the rest by rule: a design of 1000 overlapping components prints 51 lines,
+// not half a million.
+std::vector<std::string> violation_lines(const std::string& file, const std::vector<Violation>& v, size_t max = 50);
+
 }  // namespace popup90

@@ -44,6 +44,12 @@ const std::vector<std::string>& print_param_names();
 std::map<std::string, double> print_values(const PrintParams& p);
 // Sets the named parameters; names not among print_param_names() are ignored.
 void set_print_values(PrintParams& p, const std::map<std::string, double>& values);
+// What popup90 accepts for a print parameter: a tiny or huge value is a typo (g_f = 1e-320 would
+// print a hinge gap that never opens), refused wherever it comes from (design, -D, profile).
+// "" when `v` is in range, else why not: "1e-320 mm is below 0.05 mm, the smallest hinge gap ...".
+std::string print_value_problem(const std::string& name, double v);
+// Error "WHERE: ..." when a value is out of range or T_f is not below T.
+void check_print_params(const PrintParams& p, const std::string& where);
 
 struct Component {
   int id = 0;
@@ -70,6 +76,10 @@ struct Design {
 // in double arithmetic, so fold lines reached through different patches coincide exactly in
 // every engine (no slivers where patches meet).
 constexpr double kLengthGrid = 4096.0;
+// Component ids are 1 .. kMaxComponentId.
+constexpr int kMaxComponentId = 1000000000;
+// A design's name names its output files: NAME.fold_000.png must fit a file name's 255 bytes.
+constexpr size_t kMaxNameLength = 200;
 double quantize(double v);
 
 // Reads and validates a *.popup.json file; throws popup90::Error naming the file and JSON path.

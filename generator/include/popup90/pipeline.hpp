@@ -13,6 +13,7 @@
 #include "popup90/mesh.hpp"
 #include "popup90/native_engine.hpp"
 #include "popup90/printability.hpp"
+#include "popup90/process.hpp"
 #include "popup90/profiles.hpp"
 #include "popup90/target_mesh.hpp"
 
@@ -42,13 +43,18 @@ void build(Prepared& p, bool progress = false);
 struct GenerateOptions {
   std::string out_dir;
   bool standalone = false;
-  bool force = false;  // overwrite a .scad the user edited
+  bool force = false;  // overwrite a .scad (or popup90.scad, NAME.json) the user edited or owns
   std::vector<Profile> profiles;  // the saved profiles, offered as Customizer parameter sets
 };
-// Writes OUT/NAME.scad (and OUT/popup90.scad unless standalone) and OUT/NAME.json, the
-// Customizer's parameter sets: "design" (the design's print parameters) and every profile;
-// returns the .scad path.
-std::string generate(const Prepared& p, const GenerateOptions& o);
+struct Generated {
+  std::string scad;                // OUT/NAME.scad
+  std::vector<std::string> files;  // every file written (created or changed; unchanged ones are left alone)
+};
+// Writes OUT/NAME.scad (and OUT/popup90.scad unless standalone, OUT/NAME.target.stl for a
+// target) and OUT/NAME.json, the Customizer's parameter sets: "design" (the design's print
+// parameters) and every profile. All of them or none (output_set.hpp): a file popup90 must not
+// replace (edited, not its own, the input design) is refused before anything is written.
+Generated generate(const Prepared& p, const GenerateOptions& o);
 
 // What `popup90 verify` (and render --verify) measures.
 struct Verification {
@@ -73,6 +79,7 @@ struct RenderOptions {
   bool slice = false;   // print part: slice with prusa-slicer (NAME.gcode) into the report
   bool previews = false;  // print part: NAME.folded.png, NAME.135.png, NAME.print.png (openscad)
   int frames = 0;         // with previews: NAME.fold_000.png ... (that many, 180° to 90°)
+  double timeout = kDefaultToolTimeout;  // seconds each external tool may run (0: no limit)
 };
 struct RenderResult {
   std::string engine;
@@ -85,10 +92,12 @@ struct RenderResult {
   std::string openscad_version;
   double seconds = 0;  // the engine's time
   MeshReport report;
+  std::vector<std::string> files;  // every file written
 };
-// Generates the .scad beside the STL, runs openscad, validates the mesh (print part: closed,
-// manifold, one component, bed at z = 0) and writes it as binary STL. Throws Error on failure,
-// leaving no STL behind.
+// Generates the .scad beside the STL, renders it, validates the mesh (print part: closed,
+// manifold, one component, bed at z = 0; from openscad also the same solid as the native engine
+// makes, folded: the same extent as the posed patch bodies) and writes it as binary STL with the
+// products. All outputs or none: on any failure or refusal the earlier outputs stay as they were.
 RenderResult render(const Prepared& p, const RenderOptions& o);
 // Throws on options render() would refuse (call it before the expensive prepare()).
 void check_options(const RenderOptions& o);

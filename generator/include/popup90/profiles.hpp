@@ -3,6 +3,7 @@
 // the Customizer offers in its dropdown (`openscad -p NAME.json -P SET`).
 #pragma once
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,11 +36,18 @@ void check_profile_name(const std::string& name);
 // The profile's values into -D style overrides, where -D did not set them already (-D wins).
 void apply_profile(const Profile& p, std::map<std::string, double>& overrides);
 
-// Writes the OpenSCAD parameter sets file (fileFormatVersion 1: every value a string). Sets the
-// user saved there from the Customizer are kept; those popup90 wrote before (listed under
-// "popup90-sets") are replaced by `sets`. Only the keys in `keys` are written. Error if the file
-// exists but is not a parameter sets file, unless `force`.
-void write_parameter_sets(const std::string& path, const std::vector<Profile>& sets, const std::vector<std::string>& keys,
-                          bool force);
+// The OpenSCAD parameter sets file (fileFormatVersion 1: every value a string) made from `old`,
+// the file at its place (nullopt: none): sets the user saved there from the Customizer are kept,
+// those popup90 wrote before (listed under "popup90-sets") are replaced by `sets`; only the keys
+// in `keys` are written. Error, as check_parameter_sets_file, for an `old` popup90 did not write.
+std::string parameter_sets_text(const std::optional<std::string>& old, const std::string& path,
+                                const std::vector<Profile>& sets, const std::vector<std::string>& keys, bool force);
+// Refuses (Error saying why) a file at a parameter sets file's place that is not one popup90
+// wrote (a design named NAME.json, someone's settings), unless `force`.
+void check_parameter_sets_file(const std::string& path, const std::string& text, bool force);
+
+// The saved profiles for the parameter sets beside a generated file: none, with `warning` set,
+// when the profiles file cannot be read (broken, or no HOME): that must not stop a generate.
+std::vector<Profile> profiles_for_parameter_sets(std::string* warning);
 
 }  // namespace popup90

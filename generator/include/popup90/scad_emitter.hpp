@@ -16,20 +16,21 @@ struct ScadOptions {
 
 std::string emit_scad(const csg::Program& prog, const ScadOptions& opt);
 
-// The library text popup90 writes beside generated files (embedded at build time).
+// The library, as inlined into a standalone file.
 const std::string& scad_library_text();
+// OUT/popup90.scad: the library with its content hash, so an edited copy is recognised too.
+const std::string& scad_library_file();
 
-// Content hash written in the generated header ("// popup90-hash: ..."), so an edited file is
-// recognised: hash_of_generated(text) == recorded hash iff the file is as popup90 wrote it.
+// Content hash written in the generated header ("// popup90-hash: ..." at the start of a line),
+// so an edited file is recognised: is_unedited(text) iff the file is as popup90 wrote it.
 std::string stamp_hash(const std::string& text_with_placeholder);
 bool is_unedited(const std::string& text);
 bool is_generated_by_popup90(const std::string& text);
-
-// Writes a generated file (atomically); refuses with an Error to replace one the user edited or
-// one popup90 did not write, unless `force`.
-void write_generated(const std::string& path, const std::string& text, bool force);
-// Writes OUT/popup90.scad, the library the generated files `use`, unless the file there is the
-// user's own (then only with `force`).
-void write_library(const std::string& out_dir, bool force);
+// The guard of a generated file's place (OutputSet::Guard): Error for a file popup90 did not
+// write or one edited since, unless `force`.
+void check_generated_file(const std::string& path, const std::string& text, bool force);
+// Text safe inside a `//` comment: control characters (a newline would end the comment and make
+// the rest code) and non-ASCII bytes become '?'.
+std::string comment_text(const std::string& s);
 
 }  // namespace popup90

@@ -4,11 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "popup90/process.hpp"
 #include "popup90/report.hpp"
 
 namespace popup90 {
 
-// prusa-slicer from $POPUP90_PRUSA_SLICER or PATH; "" when absent.
+// prusa-slicer from $POPUP90_PRUSA_SLICER (Error if that is not an executable) or PATH; "" when absent.
 std::string find_prusa_slicer();
 
 struct SliceRun {
@@ -19,7 +20,8 @@ struct SliceRun {
 };
 
 // Slices `stl` into `gcode` (written through a temporary file and a rename). Throws Error when
-// the slicer is missing or fails.
-SliceRun slice_with_prusa(const std::string& stl, const std::string& gcode);
+// the slicer is missing, fails, runs beyond `timeout` seconds or writes G-code without moves or
+// without its print-time and filament estimates.
+SliceRun slice_with_prusa(const std::string& stl, const std::string& gcode, double timeout = kDefaultToolTimeout);
 
 }  // namespace popup90

@@ -1,0 +1,142 @@
+#include "popup90/output_set.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "popup90/error.hpp"
+#include "popup90/files.hpp"
+
+namespace popup90 {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The longest file name the folder's file system takes (or will take: its nearest existing parent).
+size_t name_max(const std::string& dir) {
+  fs::path p = fs::absolute(dir);
+  std::error_code ec;
+  while (!p.empty() && !fs::exists(p, ec) && p != p.parent_path()) p = p.parent_path();
+  const long n = pathconf(p.c_str(), _PC_NAME_MAX);
+  return n > 0 ? static_cast<size_t>(n) : 255;
+}
+
+bool same_content(const std::string& a, const std::string& b) {
+  std::error_code ec1, ec2;
+  const auto sa = fs::file_size(a, ec1), sb = fs::file_size(b, ec2);
+  return !ec1 && !ec2 && sa == sb && read_text_file(a) == read_text_file(b);
+}
+
+}  // namespace
+
+OutputSet::OutputSet(std::string dir, std::vector<Input> inputs)
+    : dir_(dir.empty() ? "." : std::move(dir)), inputs_(std::move(inputs)) {}
+
+OutputSet::~OutputSet() {
+  if (!staging_.empty()) {
+    std::error_code ec;
+    fs::remove_all(staging_, ec);  // also what tools wrote there
+  }
+  if (created_dir_ && !committed_) rmdir(dir_.c_str());  // only when it is still empty
+}
+
+std::string OutputSet::final_path(const std::string& name) const {
+  return dir_ == "." ? name : (fs::path(dir_) / name).string();  // "x.stl" as given, not "./x.stl"
+}
+
+void OutputSet::check(const std::string& name, const Planned& p) const {
+  const std::string path = final_path(name);
+  if (const size_t max = name_max(dir_); name.size() > max)
+    throw Error(path + ": a file name of " + std::to_string(name.size()) + " bytes, more than the file system allows (" +
+                std::to_string(max) + "): choose a shorter name");
+  const std::string real = resolve_links(path);
+  struct stat st {};
+  if (stat(real.c_str(), &st) != 0) return;  // nothing there yet
+  if (const std::string why = file_problem(real); !why.empty())
+    throw Error(path + ": " + why + "; popup90 writes a file of that name there, so it stops");
+  for (const auto& in : inputs_) refuse_overwriting_input(path, in.path, in.role);
+  if (p.guard) p.guard(path, read_text_file(real));
+}
+
+void OutputSet::plan(const std::string& name, Guard guard) {
+  if (!planned_.count(name)) order_.push_back(name);
+  planned_[name] = {std::move(guard), {}};
+  check(name, planned_[name]);
+}
+
+void OutputSet::plan_merged(const std::string& name, Merge merge, Guard guard) {
+  plan(name, std::move(guard));
+  planned_[name].merge = std::move(merge);
+}
+
+void OutputSet::make_staging() {
+  if (!staging_.empty()) return;
+  std::error_code ec;
+  if (!fs::exists(dir_, ec)) {
+    ensure_directory(dir_);
+    created_dir_ = true;
+  }
+  remove_stale_temps(dir_);
+  const std::string s = temp_name_in(dir_);
+  if (mkdir(s.c_str(), 0700) != 0) throw Error(dir_ + ": cannot write in the output folder: " + std::strerror(errno));
+  staging_ = s;
+  staging_dir_ = std::make_unique<TrackedPath>(s, true);
+}
+
+std::string OutputSet::scratch(const std::string& name) {
+  make_staging();
+  const std::string p = (fs::path(staging_) / ("scratch." + name)).string();
+  staged_.push_back(std::make_unique<TrackedPath>(p));
+  return p;
+}
+
+std::string OutputSet::unstaged(const std::string& text) const {
+  if (staging_.empty()) return text;
+  std::string t = text;
+  for (size_t at; (at = t.find(staging_)) != std::string::npos;) t.replace(at, staging_.size(), dir_);
+  return t;
+}
+
+std::string OutputSet::staged(const std::string& name) {
+  if (!planned_.count(name)) throw Error("internal: output " + name + " was not planned");
+  make_staging();
+  const std::string p = (fs::path(staging_) / name).string();
+  for (const auto& t : staged_)
+    if (t->path() == p) return p;
+  staged_.push_back(std::make_unique<TrackedPath>(p));
+  return p;
+}
+
+std::vector<std::string> OutputSet::commit() {
+  if (order_.empty()) return {};
+  make_staging();  // the folder exists from here on (also when only merged outputs are left)
+  const FolderLock lock(final_path(order_.front()));
+  for (const auto& name : order_) check(name, planned_.at(name));
+  for (const auto& name : order_)
+    if (const Planned& p = planned_.at(name); p.merge) {
+      const std::string real = resolve_links(final_path(name));
+      const std::optional<std::string> old = file_exists(real) ? std::optional(read_text_file(real)) : std::nullopt;
+      write_file_atomic(staged(name), p.merge(old));
+    }
+  std::vector<std::string> done;
+  for (const auto& name : order_) {
+    const std::string from = (fs::path(staging_) / name).string(), to = final_path(name);
+    if (!file_exists(from)) continue;  // planned, not made (an optional output)
+    try {
+      if (!same_content(from, to)) replace_with(from, to);
+    } catch (const Error& e) {
+      std::string already;
+      for (const auto& d : done) already += (already.empty() ? "" : ", ") + d;
+      throw Error(std::string(e.what()) + (already.empty() ? "" : " (already replaced: " + already + ")"));
+    }
+    done.push_back(to);
+  }
+  committed_ = true;
+  return done;
+}
+
+}  // namespace popup90
