@@ -7,7 +7,6 @@
 #include <set>
 
 #include "popup90/error.hpp"
-#include "popup90/json_reader.hpp"
 
 namespace popup90 {
 

@@ -103,7 +103,7 @@ namespace {
 
 constexpr double kMaxLength = 100000.0;  // 100 m: anything larger is a typo, not a pop-up
 constexpr size_t kMaxComponents = 1000;   // the checks are quadratic; 500 measured in bench/
-constexpr size_t kMaxDesignBytes = 64u << 20;
+constexpr size_t kMaxDesignBytes = 16u << 20;
 
 // Walks one JSON value with its path; errors carry "file: path: message".
 class Reader {
@@ -300,7 +300,7 @@ Design parse_design(const std::string& text, const std::string& file) {
 }
 
 Design load_design(const std::string& path) {
-  // A 1000-component design is about 150 KB; anything near this is not a design.
+  // A 1000-component design is about 150 KB (300 KB pretty-printed): 16 MiB is not a design.
   return parse_design(read_text_file(path, kMaxDesignBytes), path);
 }
 

@@ -79,8 +79,8 @@ std::string read_text_file(const std::string& path, size_t max_bytes) {
   }
   if (static_cast<unsigned long long>(st.st_size) > max_bytes) {
     close(fd);
-    throw Error(path + ": " + std::to_string(st.st_size) + " bytes, more than popup90 reads for this file (" +
-                std::to_string(max_bytes) + ")");
+    throw Error(path + ": " + std::to_string(st.st_size) + " bytes, more than the " + std::to_string(max_bytes) +
+                " popup90 reads for this kind of file");
   }
   std::string out;
   out.reserve(static_cast<size_t>(st.st_size));

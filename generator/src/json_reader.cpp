@@ -10,23 +10,6 @@ namespace popup90 {
 
 using json = nlohmann::json;
 
-std::string quote_text(const std::string& s, size_t max) {
-  std::string o = "\"";
-  const size_t n = std::min(s.size(), max);
-  for (size_t i = 0; i < n; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c == '\n') o += "\\n";
-    else if (c == '\t') o += "\\t";
-    else if (c == '"' || c == '\\') o += '\\', o += static_cast<char>(c);
-    else if (c < 0x20 || c == 0x7f) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else o += static_cast<char>(c);
-  }
-  return o + (s.size() > max ? "...\"" : "\"");
-}
-
 std::string describe_json(const json& j) {
   switch (j.type()) {
     case json::value_t::string: return quote_text(j.get_ref<const std::string&>());
@@ -92,7 +75,9 @@ class StrictSax {
 
   std::string path() const {
     std::string p;
-    for (const auto& f : frames_) {
+    for (size_t i = 0; i < frames_.size(); ++i) {
+      if (i == 8) return p + "...";  // deep enough to find it
+      const Frame& f = frames_[i];
       if (f.array) p += "[" + std::to_string(f.index == 0 ? 0 : f.index - 1) + "]";
       else if (!f.key.empty()) p += (p.empty() ? "" : ".") + f.key;
     }

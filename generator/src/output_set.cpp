@@ -62,15 +62,13 @@ void OutputSet::check(const std::string& name, const Planned& p) const {
   if (p.guard) p.guard(path, read_text_file(real));
 }
 
-void OutputSet::plan(const std::string& name, Guard guard) {
-  if (!planned_.count(name)) order_.push_back(name);
-  planned_[name] = {std::move(guard), {}};
-  check(name, planned_[name]);
-}
+void OutputSet::plan(const std::string& name, Guard guard) { plan_merged(name, {}, std::move(guard)); }
 
 void OutputSet::plan_merged(const std::string& name, Merge merge, Guard guard) {
-  plan(name, std::move(guard));
-  planned_[name].merge = std::move(merge);
+  Planned p{std::move(guard), std::move(merge)};
+  check(name, p);  // a refused output is not part of the set
+  if (!planned_.count(name)) order_.push_back(name);
+  planned_[name] = std::move(p);
 }
 
 void OutputSet::make_staging() {

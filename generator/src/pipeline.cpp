@@ -11,7 +11,6 @@
 #include "popup90/builder.hpp"
 #include "popup90/error.hpp"
 #include "popup90/files.hpp"
-#include "popup90/json_reader.hpp"
 #include "popup90/native_engine.hpp"
 #include "popup90/output_set.hpp"
 #include "popup90/previews.hpp"

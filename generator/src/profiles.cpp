@@ -44,7 +44,7 @@ std::vector<Profile> profiles_of(const json& j, const std::string& path) {
   if (!j.is_object() || !j.contains("profiles") || !j["profiles"].is_object())
     throw Error(path + ": expected {\"profiles\": {NAME: {\"T\": ..., ...}}}");
   for (const auto& [k, v] : j.items())
-    if (k != "profiles") throw Error(path + ": unknown key \"" + k + "\" (expected only \"profiles\")");
+    if (k != "profiles") throw Error(path + ": unknown key " + quote_text(k) + " (expected only \"profiles\")");
   std::vector<Profile> out;
   for (const auto& [name, values] : j["profiles"].items()) {
     try {
@@ -121,7 +121,7 @@ Profile find_profile(const std::string& name, const std::string& path) {
     if (p.name == name) return p;
   std::string known;
   for (const auto& p : all) known += (known.empty() ? "" : ", ") + p.name;
-  throw Error("no profile \"" + name + "\" in " + path +
+  throw Error("no profile " + quote_text(name, 64) + " in " + path +
               (known.empty() ? std::string(" (none saved yet: popup90 profile save NAME --T ..)") : " (saved: " + known + ")"));
 }
 

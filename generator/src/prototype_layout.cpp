@@ -1,12 +1,12 @@
 #include "popup90/prototype_layout.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "popup90/error.hpp"
+#include "popup90/files.hpp"
 
 namespace popup90 {
 
@@ -19,7 +19,7 @@ double to_number(const std::string& s, const std::string& where) {
     if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
     return v;
   } catch (const std::exception&) {
-    throw Error(where + ": \"" + s + "\" is not a number");
+    throw Error(where + ": " + quote_text(s) + " is not a number");
   }
 }
 
@@ -27,8 +27,7 @@ double to_number(const std::string& s, const std::string& where) {
 
 Design import_prototype_layout(const std::string& path, const Base& base, double scale,
                                std::vector<std::string>* warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot read the layout file");
+  std::istringstream in(read_text_file(path, 64u << 20));
   if (!(scale > 0) || !std::isfinite(scale)) throw Error("--scale must be a number > 0");
   Design d;
   d.base = {quantize(base.width), quantize(base.height), quantize(base.depth)};
@@ -52,9 +51,9 @@ Design import_prototype_layout(const std::string& path, const Base& base, double
     std::string field;
     while (std::getline(fields, field, '/')) {
       const auto sp = field.find_last_of(' ');
-      if (sp == std::string::npos) throw Error(where + ": field \"" + field + "\" has no value");
+      if (sp == std::string::npos) throw Error(where + ": field " + quote_text(field) + " has no value");
       const std::string key = field.substr(0, sp), value = field.substr(sp + 1);
-      if (!f.emplace(key, value).second) throw Error(where + ": field \"" + key + "\" appears twice");
+      if (!f.emplace(key, value).second) throw Error(where + ": field " + quote_text(key) + " appears twice");
     }
     for (const char* k : {"id", "parent_id", "depend", "v rel_org", "v u", "v v", "h rel_org", "h w"})
       if (!f.count(k)) throw Error(where + ": missing field \"" + std::string(k) + "\"");

@@ -99,11 +99,11 @@ Soup read_off(const std::string& path, const std::string& where) {
       used = 0;
     }
     if (used != t.size() || count[i] < 0 || count[i] > 100000000)
-      fail("OFF header: \"" + t.substr(0, 20) + "\" is not a vertex, face or edge count");
+      fail("OFF header: " + quote_text(t, 20) + " is not a vertex, face or edge count");
   }
   const size_t nv = static_cast<size_t>(count[0]), nf = static_cast<size_t>(count[1]);
   std::string rest;
-  if (line >> rest) fail("OFF header: unexpected \"" + rest.substr(0, 20) + "\" after the counts");
+  if (line >> rest) fail("OFF header: unexpected " + quote_text(rest, 20) + " after the counts");
   ++at;
   if (lines.size() < at + nv + nf)
     fail("OFF file declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces but has " +
@@ -113,7 +113,7 @@ Soup read_off(const std::string& path, const std::string& where) {
     char* end = nullptr;
     if (!(l >> t)) fail(what + ": fewer than 3 coordinates");
     v = std::strtod(t.c_str(), &end);
-    if (end != t.c_str() + t.size() || !std::isfinite(v)) fail(what + ": \"" + t.substr(0, 20) + "\" is not a finite coordinate");
+    if (end != t.c_str() + t.size() || !std::isfinite(v)) fail(what + ": " + quote_text(t, 20) + " is not a finite coordinate");
   };
   Soup s;
   s.points.reserve(nv);
@@ -176,7 +176,7 @@ Mesh read_target(const Design& d, TargetInfo* info) {
   const std::string ext = p.extension().string();
   if (ext != ".stl" && ext != ".STL" && ext != ".off" && ext != ".OFF" && ext != ".obj" && ext != ".OBJ" &&
       ext != ".ply" && ext != ".PLY")
-    throw Error(where + ": unsupported format \"" + ext + "\" (STL, OFF, OBJ or PLY)");
+    throw Error(where + ": unsupported format " + quote_text(ext) + " (STL, OFF, OBJ or PLY)");
   if (fs::file_size(p, ec) == 0) throw Error(where + ": the file is empty");
 
   TargetInfo local;

@@ -111,6 +111,15 @@ void render_example(const std::string& name) {
   CHECK(rf.volume == doctest::Approx(r.volume).epsilon(0.01));
   const Mesh f135 = openscad_render(scad, (out / "folded135.stl").string(), {"part=\"folded\"", "theta=135"});
   CHECK(!f135.triangles.empty());
+  // popup90 render --part folded gives the same solid, after checking it against the posed patch bodies.
+  const Cmd fr = run(std::string(POPUP90_BIN) + " render " + example(name) + " --part folded --theta 135 -q -o " +
+                     (out / "render135" / "f.stl").string());
+  INFO(fr.out);
+  REQUIRE(fr.rc == 0);
+  const MeshReport a = analyze(f135), b = analyze(read_stl((out / "render135" / "f.stl").string()));
+  CHECK(b.volume == doctest::Approx(a.volume).epsilon(1e-6));
+  CHECK(glm::length(b.bbox.min - a.bbox.min) < 1e-4);
+  CHECK(glm::length(b.bbox.max - a.bbox.max) < 1e-4);
 }
 
 }  // namespace

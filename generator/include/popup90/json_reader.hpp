@@ -2,13 +2,15 @@
 // keys are errors (nlohmann keeps the last one silently), and nesting depth, string sizes and
 // chosen arrays are bounded while parsing, so a hostile file costs neither the stack nor minutes.
 // Parsing is linear (a SAX handler over nlohmann's DOM builder; its callback parser is quadratic
-// in arrays of objects). Values go into messages only through describe_json / quote_text: short,
-// with control characters (a NUL, a newline) escaped.
+// in arrays of objects). Values go into messages only through describe_json / quote_text
+// (error.hpp): short, with control characters (a NUL, a newline) escaped.
 #pragma once
 #include <map>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "popup90/error.hpp"
 
 namespace popup90 {
 
@@ -28,7 +30,5 @@ nlohmann::json parse_json_strict(const std::string& text, const std::string& fil
 // A value for a message, never long: 12.5, true, "abc" (quoted, cut at 40 characters),
 // "an array of 3 values", "an object of 2 keys".
 std::string describe_json(const nlohmann::json& j);
-// "\"text\"" with control characters escaped (\n, \u0000) and text beyond `max` bytes cut ("...").
-std::string quote_text(const std::string& s, size_t max = 40);
 
 }  // namespace popup90
