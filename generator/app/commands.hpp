@@ -76,8 +76,10 @@ std::map<std::string, double> overrides_of(const std::vector<std::string>& defin
 // file that cannot be read only costs a warning here (it matters only with --profile).
 std::vector<Profile> parameter_set_profiles();
 
-// "popup90: MESSAGE" on stderr, whole (a NUL in it would cut it short) and with other control
-// characters but newlines and tabs escaped.
+// Text for the terminal: control characters but newlines and tabs escaped (\x1b), so nothing a
+// file said can drive the terminal, and a NUL does not cut it short.
+std::string terminal_text(const std::string& s);
+// "popup90: MESSAGE" on stderr, as terminal_text.
 void print_error(const std::string& message);
 
 }  // namespace popup90::cli

@@ -257,7 +257,7 @@ int main(int argc, char** argv) {
       build(p, true);
       const Generated g = generate(p, {out, standalone, force, cli::parameter_set_profiles()});
       for (const auto& f : g.files) std::printf("wrote %s\n", f.c_str());
-      if (g.files.empty()) std::printf("%s: up to date\n", g.scad.c_str());
+      if (g.files.empty()) std::printf("%s and the files beside it are up to date\n", g.scad.c_str());
       return 0;
     }
     if (*ren) {

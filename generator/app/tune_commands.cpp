@@ -32,9 +32,9 @@ std::vector<Profile> parameter_set_profiles() {
   return all;
 }
 
-void print_error(const std::string& message) {
-  std::string m = "popup90: ";
-  for (unsigned char c : message) {
+std::string terminal_text(const std::string& s) {
+  std::string m;
+  for (unsigned char c : s) {
     if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
       char b[8];
       std::snprintf(b, sizeof b, "\\x%02x", c);
@@ -43,7 +43,11 @@ void print_error(const std::string& message) {
       m += static_cast<char>(c);
     }
   }
-  m += "\n";
+  return m;
+}
+
+void print_error(const std::string& message) {
+  const std::string m = "popup90: " + terminal_text(message) + "\n";
   std::fwrite(m.data(), 1, m.size(), stderr);
 }
 

@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "popup90/error.hpp"
 #include "popup90/files.hpp"
+#include "popup90/output_set.hpp"
 #include "popup90/pipeline.hpp"
 #include "popup90/profiles.hpp"
 
@@ -104,15 +105,18 @@ int watch(const WatchArgs& a) {
     const Update u = regenerate(a, overrides);
     if (!u.target.empty()) target = u.target;
     target_seen = target.empty() ? Stamp{0, -1} : stamp(target);
-    for (const auto& l : u.lines) std::printf("[%s] %s\n", now().c_str(), l.c_str());
+    for (const auto& l : u.lines) std::printf("[%s] %s\n", now().c_str(), terminal_text(l).c_str());
     std::fflush(stdout);
     if (!u.name.empty()) {
       std::string text;
       for (const auto& l : u.lines) text += l + "\n";
-      try {
-        write_file_atomic((fs::path(a.out) / (u.name + ".check.txt")).string(), text);
+      try {  // an output like any other: never over the design or its target
+        OutputSet out(a.out, {{a.design, "the design file"}, {target, "the target mesh"}});
+        out.plan(u.name + ".check.txt");
+        write_file_atomic(out.staged(u.name + ".check.txt"), text);
+        out.commit();
       } catch (const Error& e) {
-        std::fprintf(stderr, "popup90: %s\n", e.what());
+        print_error(e.what());
       }
     }
     ++updates;

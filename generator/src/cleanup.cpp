@@ -70,11 +70,14 @@ void on_signal(int sig) {
     if (s.kind.load() == kChild) kill(-s.pgid, SIGTERM);
   for (auto& s : slots)
     if (s.kind.load() == kFile) unlink(s.path);
-  for (auto& s : slots)
-    if (s.kind.load() == kDirectory) {
-      empty_folder(s.path);
-      rmdir(s.path);
-    }
+  // Folders last, newest first (a staging folder inside the output folders it made), twice
+  // over in case slots were reused out of order.
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i = kSlots - 1; i >= 0; --i)
+      if (slots[i].kind.load() == kDirectory) {
+        empty_folder(slots[i].path);
+        rmdir(slots[i].path);
+      }
   signal(sig, SIG_DFL);
   raise(sig);
 }
@@ -85,8 +88,13 @@ void install_interrupt_cleanup() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&sa.sa_mask, s);
-  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &sa, nullptr);
+  for (int s : kInterruptSignals) sigaddset(&sa.sa_mask, s);
+  for (int s : kInterruptSignals) {
+    // A signal ignored from the start (nohup, a background job) stays ignored, for the tools too.
+    struct sigaction old {};
+    sigaction(s, nullptr, &old);
+    if (old.sa_handler != SIG_IGN) sigaction(s, &sa, nullptr);
+  }
 }
 
 TrackedPath::TrackedPath(std::string path, bool directory) : path_(std::move(path)), directory_(directory), slot_(claim()) {

@@ -126,7 +126,7 @@ class Reader {
       if (!allowed.count(it.key())) {
         std::string list;
         for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
-        throw Error(file_ + ": " + (path_.empty() ? "" : path_ + ".") + it.key() +
+        throw Error(file_ + ": " + (path_.empty() ? "" : path_ + ".") + json_path_key(it.key()) +
                     ": unknown key (expected one of: " + list + ")");
       }
     }

@@ -1,6 +1,7 @@
 #include "popup90/files.hpp"
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -140,60 +141,145 @@ std::string folder_of(const std::string& path) {
 void ensure_directory(const std::string& dir) {
   if (dir.empty()) return;
   std::error_code ec;
+  struct stat l {};
+  if (lstat(dir.c_str(), &l) == 0 && S_ISLNK(l.st_mode) && !fs::exists(dir, ec))
+    throw Error(dir + ": is a symbolic link to a missing folder (" + fs::read_symlink(dir, ec).string() + ")");
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw Error(dir + ": cannot create the output folder: " + (ec ? ec.message() : "a file is in the way"));
 }
 
+namespace {
+// The host in temporary names: a folder shared over the network or with a container must not see
+// another machine's live files as stale (their pids mean nothing here).
+const std::string& host_tag() {
+  static const std::string tag = [] {
+    char h[64] = {};
+    gethostname(h, sizeof h - 1);
+    std::string t;
+    for (const char* c = h; *c && t.size() < 24; ++c) t += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+    return t.empty() ? std::string("host") : t;
+  }();
+  return tag;
+}
+
+// Writes `content` to the new file `tmp` (complete and on disk), or Error naming `path`.
+void write_new(const std::string& tmp, const std::string& content, const std::string& path) {
+  const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw Error(path + ": cannot write: " + errno_text(errno));
+  if (!write_all(fd, content.data(), content.size()) || fsync(fd) != 0) {
+    const int e = errno;
+    close(fd);
+    unlink(tmp.c_str());
+    throw Error(path + ": cannot write: " + errno_text(e) + (e == ENOSPC ? " (disk full)" : ""));
+  }
+  close(fd);
+}
+
+// Signals wait while a hard-linked file is rewritten in place (a handler must not find it half written).
+class InterruptsHeld {
+ public:
+  InterruptsHeld() {
+    sigset_t s;
+    sigemptyset(&s);
+    for (int sig : kInterruptSignals) sigaddset(&s, sig);
+    sigprocmask(SIG_BLOCK, &s, &old_);
+  }
+  ~InterruptsHeld() { sigprocmask(SIG_SETMASK, &old_, nullptr); }
+
+ private:
+  sigset_t old_;
+};
+}  // namespace
+
 std::string temp_name_in(const std::string& dir) {
   static std::atomic<unsigned> counter{0};
-  return (fs::path(dir) / (".popup90-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".tmp")).string();
+  return (fs::path(dir) / (".popup90-" + host_tag() + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".tmp"))
+      .string();
 }
 
 void remove_stale_temps(const std::string& dir) {
+  const std::string prefix = ".popup90-" + host_tag() + "-";
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string n = it->path().filename().string();
+    if (n.compare(0, prefix.size(), prefix) != 0) continue;  // not ours, or another host's
     long pid = 0;
     unsigned k = 0;
     int used = 0;
-    if (std::sscanf(n.c_str(), ".popup90-%ld-%u.tmp%n", &pid, &k, &used) != 2 || static_cast<size_t>(used) != n.size()) continue;
+    if (std::sscanf(n.c_str() + prefix.size(), "%ld-%u.tmp%n", &pid, &k, &used) != 2 ||
+        prefix.size() + static_cast<size_t>(used) != n.size())
+      continue;
     if (pid <= 0 || pid == getpid() || kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
     std::error_code rm;
     fs::remove_all(it->path(), rm);  // a popup90 that was killed (SIGKILL) left it
   }
 }
 
-void replace_with(const std::string& tmp, const std::string& path) {
+std::string destination_problem(const std::string& path) {
   const std::string real = resolve_links(path);
-  auto fail = [&](const std::string& why) {
-    unlink(tmp.c_str());
-    throw Error(path + ": " + why);
-  };
   struct stat st {};
-  const bool exists = stat(real.c_str(), &st) == 0;
-  if (exists && !S_ISREG(st.st_mode)) fail(what_is(st) + "; not replacing it");
-  if (exists) chmod(tmp.c_str(), st.st_mode & 07777);
-  const bool linked = exists && st.st_nlink > 1;
-  if (!linked) {
-    if (std::rename(tmp.c_str(), real.c_str()) == 0) return;
-    if (errno != EXDEV) fail("cannot write: " + errno_text(errno));
+  if (stat(real.c_str(), &st) == 0) return S_ISREG(st.st_mode) ? "" : what_is(st);
+  const std::string dir = folder_of(real);
+  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    return real == path ? "its folder does not exist" : "is a symbolic link into a missing folder (" + real + ")";
+  if (access(dir.c_str(), W_OK) != 0) return "its folder " + dir + " cannot be written: " + errno_text(errno);
+  return "";
+}
+
+Replacement prepare_replacement(const std::string& tmp, const std::string& path) {
+  Replacement r{tmp, resolve_links(path), path};
+  struct stat st {};
+  const bool exists = stat(r.real.c_str(), &st) == 0;
+  if (exists && !S_ISREG(st.st_mode)) throw Error(path + ": " + what_is(st) + "; not replacing it");
+  r.in_place = exists && st.st_nlink > 1;
+  struct stat t {}, d {};
+  if (!r.in_place && stat(tmp.c_str(), &t) == 0 && stat(folder_of(r.real).c_str(), &d) == 0 && t.st_dev != d.st_dev) {
+    // A link to another file system: the complete copy goes there first (rename cannot cross).
+    r.tmp = temp_name_in(folder_of(r.real));
+    r.copied = true;
+    write_new(r.tmp, read_text_file(tmp), path);
   }
-  // A hard-linked file is rewritten in place, so every name sees the change; a link's target on
-  // another file system gets its own temporary copy there. The complete text is in `tmp` until then.
-  const std::string content = read_text_file(tmp);
-  if (linked) {
-    const int fd = open(real.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-    if (fd < 0 || !write_all(fd, content.data(), content.size()) || fsync(fd) != 0) {
-      const int e = errno;
-      if (fd >= 0) close(fd);
-      throw Error(path + ": cannot write: " + errno_text(e) + " (the complete new text is in " + tmp + ")");
-    }
-    close(fd);
-    unlink(tmp.c_str());
+  if (exists) chmod(r.tmp.c_str(), st.st_mode & 07777);
+  return r;
+}
+
+void finish_replacement(const Replacement& r) {
+  if (!r.in_place) {
+    if (std::rename(r.tmp.c_str(), r.real.c_str()) != 0) throw Error(r.path + ": cannot write: " + errno_text(errno));
     return;
   }
-  unlink(tmp.c_str());
-  write_file_atomic(real, content);
+  // A hard-linked file is rewritten in place, so every name sees the change.
+  const std::string content = read_text_file(r.tmp);
+  const InterruptsHeld held;
+  const int fd = open(r.real.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0 || !write_all(fd, content.data(), content.size()) || fsync(fd) != 0) {
+    const int e = errno;
+    if (fd >= 0) close(fd);
+    // Kept under a name no cleanup removes, for the maker to take.
+    const std::string kept = r.real + ".new";
+    std::error_code ec;
+    fs::copy_file(r.tmp, kept, fs::copy_options::overwrite_existing, ec);
+    throw Error(r.path + ": cannot write: " + errno_text(e) + (ec ? "" : " (its complete new text is in " + kept + ")"));
+  }
+  close(fd);
+  unlink(r.tmp.c_str());
+}
+
+void abandon_replacement(const Replacement& r) {
+  if (r.copied) unlink(r.tmp.c_str());
+}
+
+void replace_with(const std::string& tmp, const std::string& path) {
+  Replacement r;
+  try {
+    r = prepare_replacement(tmp, path);
+    finish_replacement(r);
+  } catch (const Error&) {
+    abandon_replacement(r);
+    unlink(tmp.c_str());
+    throw;
+  }
+  if (r.copied || r.in_place) unlink(tmp.c_str());
 }
 
 void write_file_atomic(const std::string& path, const std::string& content) {
@@ -201,14 +287,7 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   struct stat st {};
   if (stat(real.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) throw Error(path + ": " + what_is(st) + "; not replacing it");
   TrackedPath tmp(temp_name_in(folder_of(real)));
-  const int fd = open(tmp.path().c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) throw Error(path + ": cannot write: " + errno_text(errno));
-  if (!write_all(fd, content.data(), content.size()) || fsync(fd) != 0) {
-    const int e = errno;
-    close(fd);
-    throw Error(path + ": cannot write: " + errno_text(e) + (e == ENOSPC ? " (disk full)" : ""));
-  }
-  close(fd);
+  write_new(tmp.path(), content, path);
   replace_with(tmp.path(), real);
   tmp.release();
 }

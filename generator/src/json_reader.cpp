@@ -10,6 +10,12 @@ namespace popup90 {
 
 using json = nlohmann::json;
 
+std::string json_path_key(const std::string& k) {
+  return !k.empty() && k.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") == std::string::npos
+             ? k
+             : quote_text(k);
+}
+
 std::string describe_json(const json& j) {
   switch (j.type()) {
     case json::value_t::string: return quote_text(j.get_ref<const std::string&>());
@@ -42,9 +48,9 @@ class StrictSax {
     return dom_.start_object(n);
   }
   bool key(std::string& k) {
+    bounded(k);
     Frame& f = frames_.back();
     f.key = k;
-    bounded(k);
     if (!f.keys.insert(k).second) fail("duplicate key");
     return dom_.key(k);
   }
@@ -66,6 +72,7 @@ class StrictSax {
   }
 
  private:
+  static std::string shown(const std::string& k) { return json_path_key(k); }
   struct Frame {
     bool array;
     size_t index = 0;  // elements seen (arrays)
@@ -79,7 +86,7 @@ class StrictSax {
       if (i == 8) return p + "...";  // deep enough to find it
       const Frame& f = frames_[i];
       if (f.array) p += "[" + std::to_string(f.index == 0 ? 0 : f.index - 1) + "]";
-      else if (!f.key.empty()) p += (p.empty() ? "" : ".") + f.key;
+      else if (!f.key.empty()) p += (p.empty() ? "" : ".") + shown(f.key);
     }
     return p;
   }
@@ -89,7 +96,7 @@ class StrictSax {
     for (size_t i = 0; i + 1 < frames_.size(); ++i) {
       const Frame& f = frames_[i];
       if (f.array) p += "[" + std::to_string(f.index - 1) + "]";
-      else p += (p.empty() ? "" : ".") + f.key;
+      else p += (p.empty() ? "" : ".") + shown(f.key);
     }
     return p;
   }

@@ -1,5 +1,6 @@
 #include "popup90/output_set.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -41,7 +42,11 @@ OutputSet::~OutputSet() {
     std::error_code ec;
     fs::remove_all(staging_, ec);  // also what tools wrote there
   }
-  if (created_dir_ && !committed_) rmdir(dir_.c_str());  // only when it is still empty
+  staging_dir_.reset();
+  // The folders it made, deepest first, while they are still empty.
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it)
+    if (!committed_) rmdir((*it)->path().c_str());
+  for (auto& c : created_) c->release();
 }
 
 std::string OutputSet::final_path(const std::string& name) const {
@@ -54,10 +59,12 @@ void OutputSet::check(const std::string& name, const Planned& p) const {
     throw Error(path + ": a file name of " + std::to_string(name.size()) + " bytes, more than the file system allows (" +
                 std::to_string(max) + "): choose a shorter name");
   const std::string real = resolve_links(path);
-  struct stat st {};
-  if (stat(real.c_str(), &st) != 0) return;  // nothing there yet
-  if (const std::string why = file_problem(real); !why.empty())
-    throw Error(path + ": " + why + "; popup90 writes a file of that name there, so it stops");
+  std::error_code ec;
+  // A plain name in a folder still to be made is fine; anything else must be writable now.
+  if (real != path || fs::exists(dir_, ec))
+    if (const std::string why = destination_problem(path); !why.empty())
+      throw Error(path + ": " + why + "; popup90 writes a file of that name there, so it stops");
+  if (!file_exists(real)) return;
   for (const auto& in : inputs_) refuse_overwriting_input(path, in.path, in.role);
   if (p.guard) p.guard(path, read_text_file(real));
 }
@@ -65,48 +72,49 @@ void OutputSet::check(const std::string& name, const Planned& p) const {
 void OutputSet::plan(const std::string& name, Guard guard) { plan_merged(name, {}, std::move(guard)); }
 
 void OutputSet::plan_merged(const std::string& name, Merge merge, Guard guard) {
+  if (planned_.count(name))
+    throw Error(final_path(name) + ": two of this command's outputs would have this name (choose another output name)");
   Planned p{std::move(guard), std::move(merge)};
   check(name, p);  // a refused output is not part of the set
-  if (!planned_.count(name)) order_.push_back(name);
+  order_.push_back(name);
   planned_[name] = std::move(p);
 }
 
 void OutputSet::make_staging() {
   if (!staging_.empty()) return;
+  // The folders to make, outermost first: each is removed again if nothing is committed.
+  std::vector<fs::path> missing;
   std::error_code ec;
-  if (!fs::exists(dir_, ec)) {
-    ensure_directory(dir_);
-    created_dir_ = true;
+  for (fs::path p = dir_; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
   }
+  ensure_directory(dir_);
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) created_.push_back(std::make_unique<TrackedPath>(it->string(), true));
   remove_stale_temps(dir_);
   const std::string s = temp_name_in(dir_);
   if (mkdir(s.c_str(), 0700) != 0) throw Error(dir_ + ": cannot write in the output folder: " + std::strerror(errno));
   staging_ = s;
-  staging_dir_ = std::make_unique<TrackedPath>(s, true);
+  staging_dir_ = std::make_unique<TrackedPath>(s, true);  // an interrupt empties and removes it
 }
 
 std::string OutputSet::scratch(const std::string& name) {
   make_staging();
-  const std::string p = (fs::path(staging_) / ("scratch." + name)).string();
-  staged_.push_back(std::make_unique<TrackedPath>(p));
-  return p;
+  return (fs::path(staging_) / ("scratch." + name)).string();
 }
 
 std::string OutputSet::unstaged(const std::string& text) const {
   if (staging_.empty()) return text;
   std::string t = text;
-  for (size_t at; (at = t.find(staging_)) != std::string::npos;) t.replace(at, staging_.size(), dir_);
+  const std::string to = dir_ == "." ? "." : dir_;
+  for (size_t at; (at = t.find(staging_)) != std::string::npos;) t.replace(at, staging_.size(), to);
   return t;
 }
 
 std::string OutputSet::staged(const std::string& name) {
   if (!planned_.count(name)) throw Error("internal: output " + name + " was not planned");
   make_staging();
-  const std::string p = (fs::path(staging_) / name).string();
-  for (const auto& t : staged_)
-    if (t->path() == p) return p;
-  staged_.push_back(std::make_unique<TrackedPath>(p));
-  return p;
+  return (fs::path(staging_) / name).string();
 }
 
 std::vector<std::string> OutputSet::commit() {
@@ -120,18 +128,30 @@ std::vector<std::string> OutputSet::commit() {
       const std::optional<std::string> old = file_exists(real) ? std::optional(read_text_file(real)) : std::nullopt;
       write_file_atomic(staged(name), p.merge(old));
     }
+  // Everything that can fail first (copies onto other file systems), then only renames.
+  std::vector<Replacement> moves;
+  try {
+    for (const auto& name : order_) {
+      const std::string from = (fs::path(staging_) / name).string(), to = final_path(name);
+      if (!file_exists(from) || same_content(from, to)) continue;  // not made (optional), or unchanged
+      moves.push_back(prepare_replacement(from, to));
+    }
+  } catch (const Error&) {
+    for (const auto& m : moves) abandon_replacement(m);
+    throw;
+  }
   std::vector<std::string> done;
-  for (const auto& name : order_) {
-    const std::string from = (fs::path(staging_) / name).string(), to = final_path(name);
-    if (!file_exists(from)) continue;  // planned, not made (an optional output)
+  for (size_t i = 0; i < moves.size(); ++i) {
+    const Replacement& m = moves[i];
     try {
-      if (!same_content(from, to)) replace_with(from, to);
+      finish_replacement(m);
     } catch (const Error& e) {
+      for (size_t j = i; j < moves.size(); ++j) abandon_replacement(moves[j]);
       std::string already;
       for (const auto& d : done) already += (already.empty() ? "" : ", ") + d;
       throw Error(std::string(e.what()) + (already.empty() ? "" : " (already replaced: " + already + ")"));
     }
-    done.push_back(to);
+    done.push_back(m.path);
   }
   committed_ = true;
   return done;

@@ -30,7 +30,17 @@ void parse_define(const std::string& def, std::map<std::string, double>& overrid
   if (eq == std::string::npos || eq == 0) throw Error("-D " + quote_text(def, 80) + ": expected NAME=VALUE");
   const std::string name = def.substr(0, eq), value = def.substr(eq + 1);
   const auto& params = print_param_names();
-  if (std::find(params.begin(), params.end(), name) == params.end()) return;
+  if (std::find(params.begin(), params.end(), name) == params.end()) {
+    // The view variables of the generated file change no geometry; anything else is a typo that
+    // would be dropped without a word (or reach openscad as code).
+    if (name == "show_target" && (value == "true" || value == "false")) return;
+    if (name == "highlight" && !value.empty() && value.size() < 11 && value.find_first_not_of("0123456789") == std::string::npos)
+      return;
+    throw Error("-D " + quote_text(def, 80) + ": " +
+                (name == "show_target" || name == "highlight"
+                     ? name + " takes " + (name == "highlight" ? "a component id" : "true or false")
+                     : "not a parameter of popup90's .scad (T, T_f, g, g_f, nozzle; show_target, highlight)"));
+  }
   char* end = nullptr;
   const double v = value.empty() ? 0 : std::strtod(value.c_str(), &end);  // a denormal is a value, if absurd
   if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(v) || v <= 0)
@@ -318,7 +328,7 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
     r.scad_path = out.final_path(p.design.name + ".scad");
     r.files = out.commit();
   } catch (const Error& e) {
-    throw Error(out.unstaged(e.what()));
+    throw Error(out.unstaged(e.what()) + "\n  (nothing was written: the outputs in " + out.dir() + " are as they were)");
   }
   return r;
 }

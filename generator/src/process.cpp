@@ -30,8 +30,13 @@ constexpr size_t kKeepOutput = 16u << 20;  // a tool that prints gigabytes keeps
   // Dies with popup90, even on SIGKILL; if popup90 is already gone, do not start at all.
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(127);
-  // popup90's interrupt handler (cleanup.hpp) is not the child's: default, then unblocked.
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) signal(sig, SIG_DFL);
+  // popup90's interrupt handler (cleanup.hpp) is not the child's: default (or still ignored, as
+  // popup90 found it), then unblocked.
+  for (int sig : kInterruptSignals) {
+    struct sigaction now {};
+    sigaction(sig, nullptr, &now);
+    if (now.sa_handler != SIG_IGN) signal(sig, SIG_DFL);
+  }
   sigset_t none;
   sigemptyset(&none);
   sigprocmask(SIG_SETMASK, &none, nullptr);
@@ -87,7 +92,7 @@ Captured capture(const std::vector<std::string>& argv, const std::function<void(
   // Interrupts wait until the child is registered (and the child resets them before it unblocks).
   sigset_t block, old;
   sigemptyset(&block);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
+  for (int sig : kInterruptSignals) sigaddset(&block, sig);
   sigprocmask(SIG_BLOCK, &block, &old);
   const pid_t pid = fork();
   if (pid < 0) {

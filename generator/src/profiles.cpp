@@ -102,7 +102,10 @@ void check_profile_name(const std::string& name) {
 }
 
 std::vector<Profile> load_profiles(const std::string& path) {
-  if (!file_exists(path) && file_problem(path) == "no such file") return {};
+  if (!file_exists(path)) {  // none yet (also behind a link to where it will be); else say why not
+    const std::string why = file_problem(path);
+    if (why == "no such file" || why.rfind("is a symbolic link to a missing file", 0) == 0) return {};
+  }
   return profiles_of(parse_json_file(path), path);
 }
 

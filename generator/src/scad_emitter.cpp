@@ -136,8 +136,18 @@ std::string stamp_hash(const std::string& text) {
 
 bool is_generated_by_popup90(const std::string& text) { return text.find(kHashTag) != std::string::npos; }
 
+namespace {
+// popup90.scad as the releases before it carried a content hash wrote it (fnv1a of the whole
+// file, from the history of scad_lib/popup90.scad): such a copy is ours and unedited.
+bool is_earlier_library(const std::string& text) {
+  static const char* const earlier[] = {"10353114dcabc985", "1cfaede9ae2b0646", "1e6955f32b7933f4", "c89f8ea1b5c34010"};
+  const std::string h = hex(fnv1a(text));
+  return std::find(std::begin(earlier), std::end(earlier), h) != std::end(earlier);
+}
+}  // namespace
+
 void check_generated_file(const std::string& path, const std::string& text, bool force) {
-  if (force) return;
+  if (force || is_earlier_library(text)) return;
   if (!is_generated_by_popup90(text))
     throw Error(path + ": exists and was not written by popup90 (or by an older one, without a content hash); "
                 "not overwriting it (use --force)");

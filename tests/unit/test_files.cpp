@@ -97,16 +97,22 @@ TEST_SUITE("files") {
     for (const auto& e : fs::directory_iterator(d / "out")) CHECK(e.path().filename().string().find(".popup90-") == std::string::npos);
   }
 
-  TEST_CASE("temporaries of processes that are gone are removed, those of running ones kept") {
+  TEST_CASE("temporaries of this host's processes that are gone are removed, others kept") {
     const fs::path d = fs::absolute("files_stale");
     fs::remove_all(d);
-    fs::create_directories(d / ".popup90-999999999-0.tmp");  // no such process
-    write_file_atomic((d / ".popup90-999999999-0.tmp/x.stl").string(), "x");
-    fs::create_directories(d / (".popup90-" + std::to_string(getppid()) + "-0.tmp"));  // a running one
+    fs::create_directories(d);
+    // .popup90-HOST-PID-N.tmp: this host's prefix, from a fresh name.
+    const std::string mine = fs::path(temp_name_in(d.string())).filename().string();
+    const std::string host = mine.substr(0, mine.find("-" + std::to_string(getpid()) + "-") + 1);
+    const fs::path dead = d / (host + "999999999-0.tmp"), alive = d / (host + std::to_string(getppid()) + "-0.tmp"),
+                   elsewhere = d / ".popup90-otherhost-999999999-0.tmp";
+    for (const auto& p : {dead, alive, elsewhere}) fs::create_directories(p);
+    write_file_atomic((dead / "x.stl").string(), "x");
     write_file_atomic((d / "keep.txt").string(), "k");
     remove_stale_temps(d.string());
-    CHECK(!fs::exists(d / ".popup90-999999999-0.tmp"));
-    CHECK(fs::exists(d / (".popup90-" + std::to_string(getppid()) + "-0.tmp")));
+    CHECK(!fs::exists(dead));
+    CHECK(fs::exists(alive));      // its process runs
+    CHECK(fs::exists(elsewhere));  // its pid means nothing here
     CHECK(fs::exists(d / "keep.txt"));
     const FolderLock a((d / "keep.txt").string()), b((d / "keep.txt").string());  // nested in one process: free
   }

@@ -1,14 +1,18 @@
 // What an interrupted popup90 leaves behind: nothing. Temporary files and child process groups
-// are registered here while they exist; on SIGINT, SIGTERM or SIGHUP a handler stops the children
+// are registered here while they exist; on SIGINT, SIGTERM, SIGHUP or SIGPIPE a handler stops the children
 // (their whole process groups) and removes the files, then lets the signal end popup90 as usual.
 // (SIGKILL cannot be caught: children die with popup90 by PR_SET_PDEATHSIG, and the next popup90
 // writing to the folder removes temporary files whose process is gone, see files.hpp.)
 #pragma once
+#include <csignal>
 #include <string>
 
 #include <sys/types.h>
 
 namespace popup90 {
+
+// The signals popup90 cleans up after (SIGPIPE: its output went to a pipe that closed).
+inline constexpr int kInterruptSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
 
 // Installs the handler (main() calls it once; tests need not).
 void install_interrupt_cleanup();

@@ -37,8 +37,22 @@ void ensure_directory(const std::string& dir);  // mkdir -p, Error if impossible
 // permissions kept, hard links rewritten in place); `tmp` is gone afterwards.
 void replace_with(const std::string& tmp, const std::string& path);
 
-// A fresh name for a temporary file or folder in `dir`: DIR/.popup90-PID-N.tmp. Unique per
-// process; those of processes that no longer run are removed by remove_stale_temps(dir).
+// replace_with in two steps, so that a set of files is replaced all or none: prepare does all
+// that can fail (a copy onto the link target's file system, the permissions), finish only renames
+// (or rewrites a hard-linked file in place), abandon removes a prepared copy.
+struct Replacement {
+  std::string tmp, real, path;  // the complete new file, the real file it replaces, the name given
+  bool in_place = false, copied = false;
+};
+Replacement prepare_replacement(const std::string& tmp, const std::string& path);
+void finish_replacement(const Replacement& r);
+void abandon_replacement(const Replacement& r);
+// "" when a file can be written at `path` (links followed), else why not: a folder or FIFO in
+// the way, a link into a missing folder, a folder that cannot be written.
+std::string destination_problem(const std::string& path);
+
+// A fresh name for a temporary file or folder in `dir`: DIR/.popup90-HOST-PID-N.tmp. Unique per
+// process; those of processes of this host that no longer run are removed by remove_stale_temps.
 std::string temp_name_in(const std::string& dir);
 void remove_stale_temps(const std::string& dir);
 

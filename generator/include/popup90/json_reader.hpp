@@ -27,6 +27,9 @@ struct JsonLimits {
 // Parses `text`; Error "FILE:LINE:COL: invalid JSON: ..." or "FILE: PATH: ..." naming the place.
 nlohmann::json parse_json_strict(const std::string& text, const std::string& file, const JsonLimits& limits = {});
 
+// A key in a JSON path of a message: as it is when it is a plain name (letters, digits, '_', '-'),
+// else quoted with control characters escaped.
+std::string json_path_key(const std::string& k);
 // A value for a message, never long: 12.5, true, "abc" (quoted, cut at 40 characters),
 // "an array of 3 values", "an object of 2 keys".
 std::string describe_json(const nlohmann::json& j);

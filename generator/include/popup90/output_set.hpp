@@ -36,7 +36,8 @@ class OutputSet {
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
-  // DIR/NAME will be written: Error now if it cannot or must not be.
+  // DIR/NAME will be written: Error now if it cannot or must not be (also when another output of
+  // the set has that name).
   void plan(const std::string& name, Guard guard = {});
   // DIR/NAME is made at commit from the file there (under the folder's lock).
   void plan_merged(const std::string& name, Merge merge, Guard guard = {});
@@ -50,7 +51,8 @@ class OutputSet {
   const std::string& dir() const { return dir_; }
 
   // Moves every staged output into place (unchanged files are left alone, keeping their time);
-  // returns the final paths. Error, with nothing replaced, when a guard refuses now.
+  // returns the final paths of the files it changed. Error, with nothing replaced, when a guard
+  // refuses now or a destination cannot be written.
   std::vector<std::string> commit();
 
  private:
@@ -66,8 +68,8 @@ class OutputSet {
   std::map<std::string, Planned> planned_;
   std::string staging_;
   std::unique_ptr<TrackedPath> staging_dir_;
-  std::vector<std::unique_ptr<TrackedPath>> staged_;
-  bool created_dir_ = false, committed_ = false;
+  std::vector<std::unique_ptr<TrackedPath>> created_;  // folders it made for the outputs
+  bool committed_ = false;
 };
 
 }  // namespace popup90
