@@ -4,7 +4,10 @@
 #include <doctest/doctest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+
+#include <nlohmann/json.hpp>
 
 #include "../e2e/checks.hpp"
 #include "popup90/constraints.hpp"
@@ -151,6 +154,30 @@ TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.
   const MeshReport r = analyze(ours);
   CHECK(r.closed_manifold());
   CHECK(r.components == 1);
+  // Golden figures (tests/golden/prototype_bunny.json; the .scad itself is derived from the
+  // prototype's data and stays out of the repository: only its hash is recorded).
+  {
+    const std::string scad = read_text_file((out / "native" / "bunny.scad").string());
+    uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : scad) h = (h ^ c) * 1099511628211ull;
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(h));
+    const nlohmann::json got = {{"volume", r.volume},
+                                {"triangles", r.triangles},
+                                {"bbox", {r.bbox.min.x, r.bbox.min.y, r.bbox.min.z, r.bbox.max.x, r.bbox.max.y, r.bbox.max.z}},
+                                {"scad_fnv1a", hash}};
+    const std::string golden = std::string(POPUP90_SOURCE_DIR) + "/tests/golden/prototype_bunny.json";
+    if (std::getenv("POPUP90_RECORD_GOLDEN")) {
+      write_file_atomic(golden, got.dump(1) + "\n");
+    } else {
+      const auto want = nlohmann::json::parse(read_text_file(golden));
+      CHECK(r.volume == doctest::Approx(want["volume"].get<double>()).epsilon(1e-6));
+      CHECK(got["triangles"] == want["triangles"]);
+      for (size_t i = 0; i < 6; ++i)
+        CHECK(got["bbox"][i].get<double>() == doctest::Approx(want["bbox"][i].get<double>()).epsilon(1e-9));
+      CHECK_MESSAGE(got["scad_fnv1a"] == want["scad_fnv1a"], "the generated .scad of the prototype's bunny changed");
+    }
+  }
   // The prototype's print, Y up with the bed at y = -T: (x, y, z) -> (x, -z, y + T).
   Mesh proto = read_stl(shared_dir() + "/data/reference/fabricatable_bunny.stl");
   for (auto& v : proto.vertices) v = Vec3(v.x, -v.z, v.y + 2.0);
