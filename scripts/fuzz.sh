@@ -16,7 +16,7 @@ cmake --build build-fuzz -j "$(nproc)" --target $(printf 'fuzz_%s ' "${targets[@
 # Seeds of the shapes that once broke the JSON readers: nesting 100,000 deep, a 1 MB string,
 # 2000 components (over the limit of 1000).
 mkdir -p build-fuzz/seeds
-{ printf '{"format": "popup90/1", "base": {"width": '; yes '[' | head -n 100000 | tr -d '\n'; yes ']' | head -n 100000 | tr -d '\n'
+{ printf '{"format": "popup90/1", "base": {"width": '; head -c 100000 /dev/zero | tr '\0' '['; head -c 100000 /dev/zero | tr '\0' ']'
   printf ', "height": 1, "depth": 1}, "components": []}'; } > build-fuzz/seeds/deep.popup.json
 { printf '{"format": "popup90/1", "name": "'; head -c 1000000 /dev/zero | tr '\0' n
   printf '", "base": {"width": 1, "height": 1, "depth": 1}, "components": []}'; } > build-fuzz/seeds/long_name.popup.json

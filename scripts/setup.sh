@@ -7,7 +7,7 @@ pkgs=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
   libglm-dev doctest-dev nlohmann-json3-dev libcli11-dev libfmt-dev libkainjow-mustache-dev
   libpolyclipping-dev libzip-dev libcgal-demo
-  openscad xvfb xauth prusa-slicer fonts-liberation2
+  openscad xvfb xauth prusa-slicer fonts-liberation2 clang-format
 )
 # fonts-liberation2: the font of the calibration plate's labels (OpenSCAD text()).
 # node and npm (for npm's public-domain bunny) from Debian only where the machine has none.

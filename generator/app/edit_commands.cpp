@@ -27,14 +27,17 @@ int commit(const Design& d, const std::string& path, bool allow_invalid, const s
   const std::vector<Violation> v = check_constraints(d, k);
   for (const auto& line : violation_lines(path, v)) std::fprintf(stderr, "%s\n", line.c_str());
   if (!v.empty() && !allow_invalid) {
-    std::fprintf(stderr, "popup90: refused: the edit would break %zu constraint%s; %s is unchanged (--allow-invalid writes it anyway)\n",
-                 v.size(), v.size() == 1 ? "" : "s", path.c_str());
+    std::fprintf(
+        stderr,
+        "popup90: refused: the edit would break %zu constraint%s; %s is unchanged (--allow-invalid writes it anyway)\n",
+        v.size(), v.size() == 1 ? "" : "s", path.c_str());
     return kViolations;
   }
   const std::string text = design_to_json(d);
   parse_design(text, path);  // what is written must read back
   write_file_atomic(path, text);
-  std::fprintf(stderr, "%s: %s%s\n", path.c_str(), what.c_str(), v.empty() ? "" : " (constraints violated, written as asked)");
+  std::fprintf(stderr, "%s: %s%s\n", path.c_str(), what.c_str(),
+               v.empty() ? "" : " (constraints violated, written as asked)");
   return 0;
 }
 
@@ -60,8 +63,8 @@ std::string sizes(const Design& d, int id) {
 
 Base parse_base(const std::string& text) {
   Base b;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &b.width, &b.height, &b.depth) != 3 || !(b.width > 0) || !(b.height > 0) ||
-      !(b.depth > 0))
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &b.width, &b.height, &b.depth) != 3 || !(b.width > 0) ||
+      !(b.height > 0) || !(b.depth > 0))
     throw Error("--base " + text + ": expected three lengths > 0, U,H,D in mm");
   return b;
 }
@@ -93,8 +96,8 @@ int init(const InitArgs& a) {
     d.base = {quantize(b.width), quantize(b.height), quantize(b.depth)};
   }
   const int rc = commit(d, a.out, a.allow_invalid,
-                        "new design \"" + d.name + "\", base " + len(d.base.width) + " x " + len(d.base.height) + " x " +
-                            len(d.base.depth) + " mm" + placed);
+                        "new design \"" + d.name + "\", base " + len(d.base.width) + " x " + len(d.base.height) +
+                            " x " + len(d.base.depth) + " mm" + placed);
   if (rc == 0) std::fprintf(stderr, "next: popup90 add %s --on base\n", a.out.c_str());
   return rc;
 }
@@ -119,7 +122,8 @@ int resize(const EditArgs& a) {
 }
 
 int move(const EditArgs& a) {
-  if (a.dx.has_value() == a.x.has_value()) throw Error("move: give one of --dx (a shift) or --x (the new offset on the parent fold)");
+  if (a.dx.has_value() == a.x.has_value())
+    throw Error("move: give one of --dx (a shift) or --x (the new offset on the parent fold)");
   return edit(a, [&](Design& d) {
     const Component* c = d.find(a.id);
     if (!c) throw Error("component " + std::to_string(a.id) + " is not in " + a.design);

@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "options.hpp"
@@ -28,7 +28,8 @@ using cli::kBadInput;
 using cli::kViolations;
 
 int report_violations(const Prepared& p, bool allow_invalid) {
-  for (const auto& line : violation_lines(p.design.source_path, p.violations)) std::fprintf(stderr, "%s\n", line.c_str());
+  for (const auto& line : violation_lines(p.design.source_path, p.violations))
+    std::fprintf(stderr, "%s\n", line.c_str());
   if (p.violations.empty() || allow_invalid) return 0;
   std::fprintf(stderr, "popup90: %zu constraint violation%s; fix the design (or pass --allow-invalid)\n",
                p.violations.size(), p.violations.size() == 1 ? "" : "s");
@@ -52,7 +53,6 @@ void print_problems(const std::string& design, const Verification& v) {
                  c.joined ? " (outside their hinge zone)" : "");
 }
 
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,11 +74,13 @@ int main(int argc, char** argv) {
   check->add_option("--profile", profile, profile_help);
 
   int steps = 91;
-  auto* ver = app.add_subcommand("verify", "fold the pop-up from 180 to 90 degrees and check that no bodies collide (exit 1 if they do)");
+  auto* ver = app.add_subcommand(
+      "verify", "fold the pop-up from 180 to 90 degrees and check that no bodies collide (exit 1 if they do)");
   ver->add_option("design", design, "the *.popup.json design")->required();
   ver->add_option("-D", defines, "override a print parameter, e.g. -D g=0.3");
   ver->add_option("--profile", profile, profile_help);
-  ver->add_option("--steps", steps, "opening angles from 180 to 90 degrees (plus bisections near contacts)")->check(cli::between(2, 100000));
+  ver->add_option("--steps", steps, "opening angles from 180 to 90 degrees (plus bisections near contacts)")
+      ->check(cli::between(2, 100000));
   ver->add_flag("--allow-invalid", allow_invalid, "go on even when constraints are violated");
 
   // generate and render both turn a design into files.
@@ -98,7 +100,8 @@ int main(int argc, char** argv) {
   auto* ren = writer("render", "generate and render the STL with the openscad CLI",
                      "output STL (the .scad is written beside it)",
                      "define a .scad variable for this render, e.g. -D T=3 (passed to openscad)");
-  ren->add_option("--part", part, "print (flat, bed at z = 0) or folded (at --theta)")->check(CLI::IsMember({"print", "folded"}));
+  ren->add_option("--part", part, "print (flat, bed at z = 0) or folded (at --theta)")
+      ->check(CLI::IsMember({"print", "folded"}));
   ren->add_option("--theta", theta, "opening angle for --part folded (90..180)")->check(cli::between(90, 180));
   ren->add_option("--engine", engine,
                   "auto (the fastest available: native for the print, openscad for --part folded), native (CGAL), "
@@ -110,11 +113,14 @@ int main(int argc, char** argv) {
   ren->add_flag("--slice", slice, "slice the print with prusa-slicer (NAME.gcode; estimates in the report)");
   bool previews = false;
   int frames = 0;
-  ren->add_flag("--previews", previews, "PNG previews with openscad: folded at 90 degrees with the target ghosted, at 135, the flat print");
-  ren->add_option("--frames", frames, "with --previews: also N frames of the fold, 180 to 90 degrees (NAME.fold_000.png ...)")
+  ren->add_flag("--previews", previews,
+                "PNG previews with openscad: folded at 90 degrees with the target ghosted, at 135, the flat print");
+  ren->add_option("--frames", frames,
+                  "with --previews: also N frames of the fold, 180 to 90 degrees (NAME.fold_000.png ...)")
       ->check(cli::between(0, 1000));
   double timeout = kDefaultToolTimeout;
-  ren->add_option("--timeout", timeout, "seconds openscad, prusa-slicer or a preview may run before popup90 stops it; 0: no limit")
+  ren->add_option("--timeout", timeout,
+                  "seconds openscad, prusa-slicer or a preview may run before popup90 stops it; 0: no limit")
       ->default_val(kDefaultToolTimeout)
       ->check(cli::non_negative());
   ren->add_flag("--verify", verify_fold, "run the fold check (popup90 verify) into the report; exit 1 on a collision");
@@ -130,7 +136,8 @@ int main(int argc, char** argv) {
   imp->add_flag("--force", force, "overwrite an existing design file");
   std::string target, up = "z";
   imp->add_option("--target", target, "target mesh of the layout (scaled by --scale like the layout)");
-  imp->add_option("--up", up, "up axis of the target: z or y (the prototype's meshes are y up)")->check(CLI::IsMember({"z", "y"}));
+  imp->add_option("--up", up, "up axis of the target: z or y (the prototype's meshes are y up)")
+      ->check(CLI::IsMember({"z", "y"}));
 
   // The design loop (paper §4): init, add, resize, move, delete, list, watch.
   cli::InitArgs ia;
@@ -140,18 +147,22 @@ int main(int argc, char** argv) {
   ini->add_option("--up", ia.up, "up axis of the target: z or y")->check(CLI::IsMember({"z", "y"}));
   ini->add_option("--scale", ia.scale, "length factor from the mesh's unit to mm")->check(cli::positive());
   ini->add_option("--margin", ia.margin, "room around the target, mm (default 5)")->check(cli::non_negative());
-  ini->add_option("--behind", ia.behind, "share of the target's depth behind the wall, lost to the pop-up (default 0.4; "
-                  "the folds must cut into the target for its shape to be kept)")->check(cli::between(0, 0.95));
+  ini->add_option("--behind", ia.behind,
+                  "share of the target's depth behind the wall, lost to the pop-up (default 0.4; "
+                  "the folds must cut into the target for its shape to be kept)")
+      ->check(cli::between(0, 0.95));
   ini->add_option("--base", ia.base, "without a target: base size U,H,D in mm");
   ini->add_option("--name", ia.name, "design name (default: from the output file)");
   ini->add_flag("--force", ia.force, "overwrite an existing design file");
-  ini->add_flag("--allow-invalid", ia.allow_invalid, "write it even when the base breaks a constraint (e.g. larger than the bed)");
+  ini->add_flag("--allow-invalid", ia.allow_invalid,
+                "write it even when the base breaks a constraint (e.g. larger than the bed)");
 
   cli::EditArgs ea;
   auto edit_cmd = [&](const char* cmd, const char* help, bool with_id) {
     auto* sub = app.add_subcommand(cmd, help);
     sub->add_option("design", ea.design, "the *.popup.json design (rewritten in place)")->required();
-    if (with_id) sub->add_option("id", ea.id, "component id (popup90 list shows them)")->required()->check(cli::positive());
+    if (with_id)
+      sub->add_option("id", ea.id, "component id (popup90 list shows them)")->required()->check(cli::positive());
     sub->add_flag("--allow-invalid", ea.allow_invalid, "write the edit even when it breaks a constraint");
     return sub;
   };
@@ -161,12 +172,16 @@ int main(int argc, char** argv) {
     sub->add_option("--depth", ea.depth, depth)->check(cli::positive());
   };
   auto* add = edit_cmd("add", "add a component on a concave fold, centred on its free part; prints the new id", false);
-  add->add_option("--on", ea.on, "the fold: base, ID.vertical (the foot of V(ID)) or ID.horizontal (the back of H(ID))")->required();
-  add->add_option("--at", ea.at, "centre it at this X, on a free part of the fold (default: the middle of its longest free part; popup90 list shows them)")
+  add->add_option("--on", ea.on, "the fold: base, ID.vertical (the foot of V(ID)) or ID.horizontal (the back of H(ID))")
+      ->required();
+  add->add_option("--at", ea.at,
+                  "centre it at this X, on a free part of the fold (default: the middle of its longest free part; "
+                  "popup90 list shows them)")
       ->check(cli::finite());
   sizes(add, "width u (default 0.8 of the free part)", "height a of its vertical patch (default 0.35 of the free wall)",
         "depth b of its horizontal patch (default 0.35 of the free floor)");
-  auto* rsz = edit_cmd("resize", "change a component's sizes (width about its centre; what is on it stays in place)", true);
+  auto* rsz =
+      edit_cmd("resize", "change a component's sizes (width about its centre; what is on it stays in place)", true);
   sizes(rsz, "new width u", "new height a", "new depth b");
   auto* mov = edit_cmd("move", "move a component and everything on it along its fold", true);
   mov->add_option("--dx", ea.dx, "shift along X, mm")->check(cli::finite());
@@ -176,41 +191,53 @@ int main(int argc, char** argv) {
   lst->add_option("design", design, "the *.popup.json design")->required();
 
   cli::WatchArgs wa;
-  auto* wat = app.add_subcommand("watch", "regenerate OUT/NAME.scad and the check result whenever the design or its target changes");
+  auto* wat = app.add_subcommand(
+      "watch", "regenerate OUT/NAME.scad and the check result whenever the design or its target changes");
   wat->add_option("design", wa.design, "the *.popup.json design")->required();
   wat->add_option("-o,--output", wa.out, "output folder")->required();
   wat->add_option("-D", wa.defines, "override a print parameter, e.g. -D T=3");
   wat->add_option("--profile", wa.profile, profile_help);
   wat->add_flag("--standalone", wa.standalone, "inline the library into the .scad");
   wat->add_flag("--force", wa.force, "overwrite a .scad you edited");
-  wat->add_option("--count", wa.count, "stop after this many updates (default: run until Ctrl-C)")->check(cli::non_negative());
-  wat->add_option("--interval", wa.interval, "seconds between looks at the files (default 0.2)")->check(cli::between(0.01, 60));
+  wat->add_option("--count", wa.count, "stop after this many updates (default: run until Ctrl-C)")
+      ->check(cli::non_negative());
+  wat->add_option("--interval", wa.interval, "seconds between looks at the files (default 0.2)")
+      ->check(cli::between(0.01, 60));
 
   // Tuning for a printer and filament (paper §3.2): calibrate, profile save/list/delete.
   cli::CalibrateArgs ca;
-  auto* cal = app.add_subcommand("calibrate", "write and render the hinge test plate: one piece per (T, g_f) pair, a convex fold, a g gap");
+  auto* cal = app.add_subcommand(
+      "calibrate", "write and render the hinge test plate: one piece per (T, g_f) pair, a convex fold, a g gap");
   cal->add_option("-o,--output", ca.out, "output folder (calibrate.scad, calibrate.stl, calibrate.json)")->required();
   cal->add_option("--T", ca.T, "patch thicknesses, one row each: FROM:STEP:TO or one value (default 1:0.5:3)");
   cal->add_option("--g_f", ca.g_f, "hinge gaps, one column each: FROM:STEP:TO or one value (default 0.1:0.2:0.7)");
-  cal->add_option("--T_f", ca.T_f, "hinge web thickness of every piece (default: the profile's, else 0.2)")->check(cli::positive());
-  cal->add_option("--g", ca.g, "gap around the flap of the g-gap piece (default: the profile's, else 0.5)")->check(cli::positive());
-  cal->add_option("--piece-T", ca.piece_T, "T of the convex and g-gap pieces (default: the profile's, else 2)")->check(cli::positive());
-  cal->add_option("--piece-g_f", ca.piece_g_f, "g_f of the convex and g-gap pieces (default: the profile's, else 0.5)")->check(cli::positive());
+  cal->add_option("--T_f", ca.T_f, "hinge web thickness of every piece (default: the profile's, else 0.2)")
+      ->check(cli::positive());
+  cal->add_option("--g", ca.g, "gap around the flap of the g-gap piece (default: the profile's, else 0.5)")
+      ->check(cli::positive());
+  cal->add_option("--piece-T", ca.piece_T, "T of the convex and g-gap pieces (default: the profile's, else 2)")
+      ->check(cli::positive());
+  cal->add_option("--piece-g_f", ca.piece_g_f, "g_f of the convex and g-gap pieces (default: the profile's, else 0.5)")
+      ->check(cli::positive());
   cal->add_option("--profile", ca.profile, "take T_f, g and the convex/g-gap pieces' T, g_f from a saved profile");
   cal->add_option("--width", ca.width, "width of every piece along its fold, mm (default 24)")->check(cli::positive());
-  cal->add_option("--length", ca.length, "length of each patch across the fold, mm (default 14)")->check(cli::positive());
-  cal->add_option("--label", ca.label, "height of the embossed labels, mm; 0: none (default 0.4)")->check(cli::non_negative());
+  cal->add_option("--length", ca.length, "length of each patch across the fold, mm (default 14)")
+      ->check(cli::positive());
+  cal->add_option("--label", ca.label, "height of the embossed labels, mm; 0: none (default 0.4)")
+      ->check(cli::non_negative());
   cal->add_option("--bed", ca.bed, "bed size X,Y in mm the plate must fit (default 220,220)");
   cal->add_option("--openscad", ca.openscad, "openscad executable (default: from PATH)");
   cal->add_flag("--preview", ca.preview, "also calibrate.png");
   cal->add_flag("--slice", ca.slice, "also calibrate.gcode, sliced by prusa-slicer (print time and filament)");
   cal->add_flag("--force", ca.force, "overwrite a calibrate.scad you edited");
   cal->add_flag("-q,--quiet", ca.quiet, "no progress output");
-  cal->add_option("--timeout", ca.timeout, "seconds openscad or prusa-slicer may run before popup90 stops it; 0: no limit")
+  cal->add_option("--timeout", ca.timeout,
+                  "seconds openscad or prusa-slicer may run before popup90 stops it; 0: no limit")
       ->default_val(kDefaultToolTimeout)
       ->check(cli::non_negative());
 
-  auto* prof = app.add_subcommand("profile", "keep named print-parameter sets (in $XDG_CONFIG_HOME/popup90/profiles.json)");
+  auto* prof =
+      app.add_subcommand("profile", "keep named print-parameter sets (in $XDG_CONFIG_HOME/popup90/profiles.json)");
   prof->require_subcommand(1);
   cli::ProfileArgs pa;
   auto* psave = prof->add_subcommand("save", "save a profile, or update the values it names");
@@ -289,13 +316,16 @@ int main(int argc, char** argv) {
         std::string repairs;
         for (const auto& r : p.target_info.repairs) repairs += (repairs.empty() ? " (repaired: " : "; ") + r;
         if (!repairs.empty()) repairs += ")";
-        std::printf("target %s: %zu triangles%s; %d patches: %d trimmed, %d kept their rectangle, %d islands removed; relief %.0f mm3\n",
-                    p.target_info.path.c_str(), p.target_info.triangles, repairs.c_str(), st.patches, st.trimmed,
-                    st.fallbacks, st.islands, st.relief_volume);
+        std::printf(
+            "target %s: %zu triangles%s; %d patches: %d trimmed, %d kept their rectangle, %d islands removed; relief "
+            "%.0f mm3\n",
+            p.target_info.path.c_str(), p.target_info.triangles, repairs.c_str(), st.patches, st.trimmed, st.fallbacks,
+            st.islands, st.relief_volume);
         for (const auto& n : p.program.notes) std::printf("  %s\n", n.c_str());
       }
       std::printf("wrote %s: %s (%s: %.1f s)\n", out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
-      if (!r.report_path.empty()) std::printf("wrote %s, %s, %s\n", r.svg_path.c_str(), r.threemf_path.c_str(), r.report_path.c_str());
+      if (!r.report_path.empty())
+        std::printf("wrote %s, %s, %s\n", r.svg_path.c_str(), r.threemf_path.c_str(), r.report_path.c_str());
       for (const auto& png : r.pngs) std::printf("wrote %s\n", png.c_str());
       for (const auto& l : r.slicer_problems) std::fprintf(stderr, "prusa-slicer: %s\n", l.c_str());
       if (r.verification && !r.verification->ok()) {
@@ -314,8 +344,8 @@ int main(int argc, char** argv) {
       const FoldCheck& fc = vr.fold;
       print_problems(design, vr);
       if (!fc.measured)
-        std::printf("%s: folds from 180 to 90 degrees (%d poses): no two bodies come within %s mm\n", design.c_str(), fc.poses,
-                    fmt_len(fo.near).c_str());
+        std::printf("%s: folds from 180 to 90 degrees (%d poses): no two bodies come within %s mm\n", design.c_str(),
+                    fc.poses, fmt_len(fo.near).c_str());
       else
         std::printf("%s: folds from 180 to 90 degrees (%d poses): closest %.3f mm, %s and %s%s at %.2f degrees\n",
                     design.c_str(), fc.poses, fc.closest.clearance, fc.closest.a.c_str(), fc.closest.b.c_str(),
@@ -342,7 +372,8 @@ int main(int argc, char** argv) {
         const fs::path rel = fs::relative(fs::absolute(target), fs::absolute(out).parent_path(), ec);
         d.target = Target{ec || rel.empty() ? fs::absolute(target).string() : rel.string(), scale, up[0], {0, 0, 0}};
       }
-      if (!name.empty()) d.name = name;
+      if (!name.empty())
+        d.name = name;
       else {
         std::string stem = fs::path(out).filename().string();
         d.name = stem.substr(0, stem.find('.'));

@@ -20,7 +20,8 @@ inline CLI::Validator number(double min, double max, bool inclusive_min, const s
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
         const std::string got = ", got " + (text.size() > 40 ? text.substr(0, 37) + "..." : text);
-        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) return "expected a finite number" + got;
+        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+          return "expected a finite number" + got;
         if (v < min || (!inclusive_min && v == min) || v > max) return "must be " + rule + got;
         return "";
       },

@@ -28,7 +28,8 @@ std::vector<Profile> parameter_set_profiles() {
   std::string warning;
   std::vector<Profile> all = profiles_for_parameter_sets(&warning);
   if (!warning.empty())
-    std::fprintf(stderr, "popup90: warning: %s; the Customizer's parameter sets list only the design's values\n", warning.c_str());
+    std::fprintf(stderr, "popup90: warning: %s; the Customizer's parameter sets list only the design's values\n",
+                 warning.c_str());
   return all;
 }
 
@@ -88,21 +89,24 @@ int calibrate(const CalibrateArgs& a) {
   const CalibrateResult r = calibrate(plate, o);
   const auto size = plate.size();
   const auto Ts = plate.T.values(), gs = plate.g_f.values();
-  std::printf("wrote %s: %zu pieces on a %s x %s mm plate: %zu x %zu concave folds (T %s..%s, g_f %s..%s, T_f %s), "
-              "a convex fold and a g-gap flap (T %s, g_f %s, g %s); volume %.0f mm3 (%s: %.1f s)\n",
-              r.stl.c_str(), r.report.components, fmt_short(size[0]).c_str(), fmt_short(size[1]).c_str(), Ts.size(),
-              gs.size(), fmt_short(Ts.front()).c_str(), fmt_short(Ts.back()).c_str(), fmt_short(gs.front()).c_str(),
-              fmt_short(gs.back()).c_str(), fmt_short(f.T_f).c_str(), fmt_short(f.T).c_str(), fmt_short(f.g_f).c_str(),
-              fmt_short(f.g).c_str(), r.report.volume, r.openscad_version.c_str(), r.seconds);
+  std::printf(
+      "wrote %s: %zu pieces on a %s x %s mm plate: %zu x %zu concave folds (T %s..%s, g_f %s..%s, T_f %s), "
+      "a convex fold and a g-gap flap (T %s, g_f %s, g %s); volume %.0f mm3 (%s: %.1f s)\n",
+      r.stl.c_str(), r.report.components, fmt_short(size[0]).c_str(), fmt_short(size[1]).c_str(), Ts.size(), gs.size(),
+      fmt_short(Ts.front()).c_str(), fmt_short(Ts.back()).c_str(), fmt_short(gs.front()).c_str(),
+      fmt_short(gs.back()).c_str(), fmt_short(f.T_f).c_str(), fmt_short(f.T).c_str(), fmt_short(f.g_f).c_str(),
+      fmt_short(f.g).c_str(), r.report.volume, r.openscad_version.c_str(), r.seconds);
   std::printf("wrote %s (Customizer parameter sets: calibrate.json)%s%s\n", r.scad.c_str(), r.png.empty() ? "" : ", ",
               r.png.c_str());
   if (r.slice) {
     const SliceEstimate& e = r.slice->estimate;
-    std::printf("wrote %s: %s, %.1f g of filament (%s)\n", e.gcode.c_str(), e.time.c_str(), e.filament_g, e.slicer.c_str());
+    std::printf("wrote %s: %s, %.1f g of filament (%s)\n", e.gcode.c_str(), e.time.c_str(), e.filament_g,
+                e.slicer.c_str());
     for (const auto& l : r.slice->problems) std::fprintf(stderr, "prusa-slicer: %s\n", l.c_str());
   }
-  std::printf("fold every piece to 90 degrees; keep what folds easily and springs back least: "
-              "popup90 profile save NAME --T .. --g_f ..\n");
+  std::printf(
+      "fold every piece to 90 degrees; keep what folds easily and springs back least: "
+      "popup90 profile save NAME --T .. --g_f ..\n");
   return 0;
 }
 
@@ -122,7 +126,8 @@ int profile_save(const ProfileArgs& a) {
 int profile_list() {
   const std::string path = profiles_path();
   const auto all = load_profiles(path);
-  if (all.empty()) std::fprintf(stderr, "no profiles in %s yet (popup90 profile save NAME --T .. --g_f ..)\n", path.c_str());
+  if (all.empty())
+    std::fprintf(stderr, "no profiles in %s yet (popup90 profile save NAME --T .. --g_f ..)\n", path.c_str());
   for (const auto& p : all) std::printf("%s: %s\n", p.name.c_str(), p.summary().c_str());
   return 0;
 }

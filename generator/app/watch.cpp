@@ -66,7 +66,8 @@ Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overr
     build(*p, isatty(STDERR_FILENO));
     std::string warning;
     const std::vector<Profile> profiles = profiles_for_parameter_sets(&warning);
-    if (!warning.empty()) u.lines.push_back("warning: " + warning + "; the parameter sets list only the design's values");
+    if (!warning.empty())
+      u.lines.push_back("warning: " + warning + "; the parameter sets list only the design's values");
     const std::string scad = generate(*p, {a.out, a.standalone, a.force, profiles}).scad;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const size_t n = p->design.components.size();
@@ -86,8 +87,10 @@ Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overr
 int watch(const WatchArgs& a) {
   const std::map<std::string, double> overrides = overrides_of(a.defines, a.profile);
   ensure_directory(a.out);
-  std::fprintf(stderr, "popup90: watching %s (and its target); OUT %s. Open %s/NAME.scad in OpenSCAD with "
-               "Design > Automatic Reload and Preview. Ctrl-C stops.\n", a.design.c_str(), a.out.c_str(), a.out.c_str());
+  std::fprintf(stderr,
+               "popup90: watching %s (and its target); OUT %s. Open %s/NAME.scad in OpenSCAD with "
+               "Design > Automatic Reload and Preview. Ctrl-C stops.\n",
+               a.design.c_str(), a.out.c_str(), a.out.c_str());
   Stamp design_seen{0, -2}, target_seen{0, -2};
   std::string target;
   const auto pause = std::chrono::duration<double>(a.interval);

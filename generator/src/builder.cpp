@@ -48,8 +48,10 @@ std::vector<std::pair<double, double>> x_cover(const Solid& s) {
   std::sort(iv.begin(), iv.end());
   std::vector<std::pair<double, double>> out;
   for (auto& i : iv) {
-    if (!out.empty() && i.first <= out.back().second + 1e-9) out.back().second = std::max(out.back().second, i.second);
-    else out.push_back(i);
+    if (!out.empty() && i.first <= out.back().second + 1e-9)
+      out.back().second = std::max(out.back().second, i.second);
+    else
+      out.push_back(i);
   }
   return out;
 }
@@ -69,7 +71,8 @@ class Builder {
 
   csg::Program run() {
     std::vector<PatchRef> refs{{0, PatchKind::vertical}, {0, PatchKind::horizontal}};
-    for (const auto& c : d_.components) refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
+    for (const auto& c : d_.components)
+      refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
     for (const PatchRef& r : refs) prog_.patches.push_back(base_solid(r));
     prog_.stats.patches = static_cast<int>(refs.size()) - 2;
     if (target_) {
@@ -114,8 +117,10 @@ class Builder {
       tell("assembling patch " + std::to_string(i + 1) + " of " + std::to_string(prog_.patches.size()));
       csg::PatchSolid& s = prog_.patches[i];
       // Trimmed patches were assembled by the last pass above (nothing changed since).
-      if (s.ref.component != 0 && trimmed_[s.module] && s.body) remove_islands(s);
-      else assemble(s, true);
+      if (s.ref.component != 0 && trimmed_[s.module] && s.body)
+        remove_islands(s);
+      else
+        assemble(s, true);
     }
     // Trimmings of patches that fell back are used by nothing, nor is the relief of a trimmed
     // patch (its trimming holds its sweep).
@@ -140,15 +145,15 @@ class Builder {
 
  private:
   double top_ = 1;
-  std::map<std::string, bool> trimmed_;           // module name -> trimmed (else rectangle)
-  std::map<std::string, NodeP> relief_;           // patch module -> relief node (90° frame)
-  std::map<std::string, NodeP> sweep_;            // patch module -> its relief region before the target
+  std::map<std::string, bool> trimmed_;  // module name -> trimmed (else rectangle)
+  std::map<std::string, NodeP> relief_;  // patch module -> relief node (90° frame)
+  std::map<std::string, NodeP> sweep_;   // patch module -> its relief region before the target
   struct Trim {
-    NodeP slab90, webs;                           // bare slab and hinge webs, 90° frame
+    NodeP slab90, webs;  // bare slab and hinge webs, 90° frame
   };
-  std::map<std::string, Trim> trim_;              // patch module -> what its trimming is made of
-  std::map<int, std::vector<NodeP>> outline_;     // component -> its flat solids for outline cuts
-  std::map<int, NodeP> outline_cut_;             // component -> its outline cut-out (with filled holes)
+  std::map<std::string, Trim> trim_;                 // patch module -> what its trimming is made of
+  std::map<int, std::vector<NodeP>> outline_;        // component -> its flat solids for outline cuts
+  std::map<int, NodeP> outline_cut_;                 // component -> its outline cut-out (with filled holes)
   std::map<std::string, std::vector<Ring>> shadow_;  // trimmed patch module -> its flat shadow
 
   const Expr g = Expr::of(csg::g), g_f = Expr::of(csg::g_f);
@@ -178,8 +183,8 @@ class Builder {
     s.slab = {cg.x0, cg.x1, yc, cg.Y_C, g_f, g_f * 0.5, true, {csg::kLip, vert ? csg::kLip : 0.0}};
     const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
     s.doc = std::string(vert ? "Vertical" : "Horizontal") + " patch of component " + std::to_string(r.component) +
-            ": x [" + fmt_len(cg.x0) + ", " + fmt_len(cg.x1) + "], flat y [" + fmt_len(fr.y0) + ", " +
-            fmt_len(fr.y1) + "]; concave fold at y = " + fmt_len(yc) + " hinged to " + patch_name(sup) +
+            ": x [" + fmt_len(cg.x0) + ", " + fmt_len(cg.x1) + "], flat y [" + fmt_len(fr.y0) + ", " + fmt_len(fr.y1) +
+            "]; concave fold at y = " + fmt_len(yc) + " hinged to " + patch_name(sup) +
             ", convex fold at y = " + fmt_len(cg.Y_C) + ".";
     const ComponentGeometry& sg = k_.component(sup.component);
     // Past the web's lip as well (g ≥ g_f covers the web), so no flap of it is left.
@@ -219,10 +224,13 @@ class Builder {
     // (inside its body elsewhere: no change there). Both boxes stay, so any g_f set later is covered.
     if (const double n = d_.print.nozzle; d_.print.g_f < n) {
       web_boxes.push_back(web(yc - kEps * dir, yc + (n + kEps) * dir, "concave hinge web, at least a nozzle wide"));
-      web_boxes.push_back(web(cg.Y_C - (n * 0.5 + kEps) * dir, cg.Y_C + kEps * dir, "convex hinge web, at least half a nozzle"));
+      web_boxes.push_back(
+          web(cg.Y_C - (n * 0.5 + kEps) * dir, cg.Y_C + kEps * dir, "convex hinge web, at least half a nozzle"));
     }
     const NodeP webs = csg::to_folded(s.ref.kind, s.pivot, csg::unite(web_boxes));
-    prog_.modules.push_back({name, "Outline trimming of " + patch_name(s.ref) + ": its slab at 90° intersected with the target; hinge webs kept whole.",
+    prog_.modules.push_back({name,
+                             "Outline trimming of " + patch_name(s.ref) +
+                                 ": its slab at 90° intersected with the target; hinge webs kept whole.",
                              csg::unite({cut, webs})});
     trim_[s.module] = {slab90, webs};
     const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, cut));
@@ -249,9 +257,12 @@ class Builder {
       }
       for (auto [a, b] : zone(cg.Y_C, cg.Y_C - dir * p.g_f / 2)) convex = std::max(convex, b - a);
       convex_len = convex;
-      if (concave < p.nozzle) why = "its concave hinge would be " + fmt_len(concave) + " mm long (< nozzle " + fmt_len(p.nozzle) + ")";
-      else if (shortest < p.nozzle) why = "a piece of its concave hinge would be " + fmt_len(shortest) + " mm long (< nozzle)";
-      else if (convex < p.nozzle) why = "its convex hinge would be " + fmt_len(convex) + " mm long (< nozzle)";
+      if (concave < p.nozzle)
+        why = "its concave hinge would be " + fmt_len(concave) + " mm long (< nozzle " + fmt_len(p.nozzle) + ")";
+      else if (shortest < p.nozzle)
+        why = "a piece of its concave hinge would be " + fmt_len(shortest) + " mm long (< nozzle)";
+      else if (convex < p.nozzle)
+        why = "its convex hinge would be " + fmt_len(convex) + " mm long (< nozzle)";
     }
     trimmed_[s.module] = why.empty();
     (why.empty() ? prog_.stats.trimmed : prog_.stats.fallbacks)++;
@@ -275,7 +286,8 @@ class Builder {
     for (const auto& s : prog_.patches) {
       if (!trimmed_[s.module] || !sweep_.count(s.module)) continue;
       const std::string name = "trimmed_" + short_name(s.ref);
-      auto it = std::find_if(prog_.modules.begin(), prog_.modules.end(), [&](const csg::Module& m) { return m.name == name; });
+      auto it = std::find_if(prog_.modules.begin(), prog_.modules.end(),
+                             [&](const csg::Module& m) { return m.name == name; });
       const Trim& t = trim_.at(s.module);
       csg::Module m = *it;
       m.doc = "Outline trimming of " + patch_name(s.ref) +
@@ -294,15 +306,18 @@ class Builder {
       if (c.id != 0) cs.push_back(&c);
     // V pass: vertical planes front to back (most negative y first); H pass: top to bottom.
     auto vorder = cs, horder = cs;
-    std::stable_sort(vorder.begin(), vorder.end(), [](auto a, auto b) { return a->vfold.origin.y < b->vfold.origin.y; });
-    std::stable_sort(horder.begin(), horder.end(), [](auto a, auto b) { return a->hfold.origin.z > b->hfold.origin.z; });
+    std::stable_sort(vorder.begin(), vorder.end(),
+                     [](auto a, auto b) { return a->vfold.origin.y < b->vfold.origin.y; });
+    std::stable_sort(horder.begin(), horder.end(),
+                     [](auto a, auto b) { return a->hfold.origin.z > b->hfold.origin.z; });
     std::vector<NodeP> blocks;
     for (const ComponentGeometry* c : vorder) {
       const double zv = c->vfold.origin.z, zc = c->hfold.origin.z, yv = c->vfold.origin.y;
       const csg::Box region{c->x0, c->x1, -D - 1, yv + kEps, Expr(zv) + g_f, Expr(zc) - g_f * 0.5};
       add_relief({c->id, PatchKind::vertical}, region, blocks, "sweep of the vertical patch toward the front");
-      blocks.push_back(csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, -D - 1, kEps, -kEps, zc + kBlock},
-                                     "block of component " + std::to_string(c->id) + ": under its convex fold"));
+      blocks.push_back(
+          csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, -D - 1, kEps, -kEps, zc + kBlock},
+                        "block of component " + std::to_string(c->id) + ": under its convex fold"));
     }
     blocks.clear();
     for (const ComponentGeometry* c : horder) {
@@ -312,10 +327,12 @@ class Builder {
       // Blocks reach kBlock past their nominal faces, so a patch's relief (which starts kEps inside
       // its slab) leaves no sliver under a component standing on it, and no relief face lies in
       // the plane of a cut-out's band.
-      blocks.push_back(csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, -D - 1, kEps, zv - kBlock, H + 1},
-                                     "block of component " + std::to_string(c->id) + ": above its vertical fold"));
-      blocks.push_back(csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, yv - kBlock, kEps, -kEps, H + 1},
-                                     "block of component " + std::to_string(c->id) + ": behind its vertical patch"));
+      blocks.push_back(
+          csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, -D - 1, kEps, zv - kBlock, H + 1},
+                        "block of component " + std::to_string(c->id) + ": above its vertical fold"));
+      blocks.push_back(
+          csg::box_node({Expr(c->x0 - kBlock) - g, Expr(c->x1 + kBlock) + g, yv - kBlock, kEps, -kEps, H + 1},
+                        "block of component " + std::to_string(c->id) + ": behind its vertical patch"));
     }
   }
 
@@ -325,7 +342,8 @@ class Builder {
     std::vector<NodeP> parts{csg::box_node(region, what)};
     parts.insert(parts.end(), blocks.begin(), blocks.end());
     const std::string name = "relief_" + short_name(r), sweep = "sweep_" + short_name(r);
-    prog_.modules.push_back({sweep, "Sweep region of " + patch_name(r) + " minus the blocks of the components before it.",
+    prog_.modules.push_back({sweep,
+                             "Sweep region of " + patch_name(r) + " minus the blocks of the components before it.",
                              parts.size() == 1 ? parts[0] : csg::subtract(parts)});
     prog_.modules.push_back({name, "Relief of " + patch_name(r) + ": its sweep region within the target.",
                              csg::intersect({csg::call(sweep), csg::target_node()})});
@@ -351,7 +369,8 @@ class Builder {
       if (s.ref.component != id) continue;
       const bool t = trimmed_.count(s.module) && trimmed_.at(s.module);
       any_trim |= t;
-      parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call("trimmed_" + short_name(s.ref))) : csg::slab_node(s.slab));
+      parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call("trimmed_" + short_name(s.ref)))
+                        : csg::slab_node(s.slab));
     }
     if (!any_trim) parts.clear();
     return outline_[id] = parts;
@@ -408,8 +427,9 @@ class Builder {
       if (b - a <= kOverhangTol) return;
       // Past the web's lip too: with the slab trimmed away there, a lip left over would be a flap.
       const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - g, y1 = vert ? Expr(yc + kBlock) + g : Expr(yc + 1.0);
-      out.push_back({a, b, y0, y1, "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" +
-                                       fmt_len(a) + ", " + fmt_len(b) + "]): no hinge, gap g"});
+      out.push_back({a, b, y0, y1,
+                     "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" + fmt_len(a) +
+                         ", " + fmt_len(b) + "]): no hinge, gap g"});
     };
     for (const auto& [a, b] : cover) {
       gap(x, std::min(a, hi));
@@ -428,8 +448,10 @@ class Builder {
     // Trimmed slab and relief are made at 90° and laid flat together; a rectangle slab is flat already.
     // The trimming of a patch with relief includes its sweep (see merge_sweeps).
     NodeP at90;
-    if (trimmed) at90 = csg::call("trimmed_" + short_name(s.ref));
-    else if (rel != relief_.end()) at90 = rel->second;
+    if (trimmed)
+      at90 = csg::call("trimmed_" + short_name(s.ref));
+    else if (rel != relief_.end())
+      at90 = rel->second;
     if (!at90) {
       parts.push_back(csg::slab_node(s.slab));
     } else {
@@ -454,10 +476,11 @@ class Builder {
         NodeP& cut = outline_cut_[dg.id];
         if (!cut) {
           const auto fill = eng_.outline_holes(csg::outline_cut(band, outline, top_, ""));
-          cut = csg::outline_cut(band, outline, top_,
-                                 "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
-                                     (fill.empty() ? "" : ", holes filled (decided at g = " + fmt_len(d_.print.g) + ")"),
-                                 fill);
+          cut =
+              csg::outline_cut(band, outline, top_,
+                               "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
+                                   (fill.empty() ? "" : ", holes filled (decided at g = " + fmt_len(d_.print.g) + ")"),
+                               fill);
         }
         parts.push_back(cut);
         s.planar = false;
@@ -484,8 +507,10 @@ class Builder {
     std::vector<Box3> islands;
     for (const Solid& piece : pieces) {
       const Box3 b = piece.bbox();
-      if (reaches(s.ref, b, true)) kept = eng_.unite(kept, piece);
-      else islands.push_back(b);
+      if (reaches(s.ref, b, true))
+        kept = eng_.unite(kept, piece);
+      else
+        islands.push_back(b);
     }
     for (const Box3& b : islands) {
       const Box3 grown{b.min - Vec3(kEps), b.max + Vec3(kEps)};
@@ -507,7 +532,8 @@ class Builder {
 }  // namespace
 
 csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target,
-                           std::shared_ptr<NativeEngine>* engine, const std::function<void(const std::string&)>& progress) {
+                           std::shared_ptr<NativeEngine>* engine,
+                           const std::function<void(const std::string&)>& progress) {
   Builder b(d, k, target);
   b.progress = progress;
   csg::Program prog = b.run();

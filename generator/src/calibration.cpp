@@ -8,9 +8,9 @@
 #include <kainjow/mustache.hpp>
 
 #include "popup90/error.hpp"
-#include "popup90/output_set.hpp"
 #include "popup90/files.hpp"
 #include "popup90/openscad_runner.hpp"
+#include "popup90/output_set.hpp"
 #include "popup90/previews.hpp"
 #include "popup90/scad_emitter.hpp"
 #include "resources.hpp"
@@ -20,8 +20,8 @@ namespace popup90 {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr size_t kMaxValues = 12;        // per sweep: a plate is one print, not a batch
-constexpr double kFlapMargin = 4;        // calibrate.scad's flap_margin: the g-gap flap's distance from the sides
+constexpr size_t kMaxValues = 12;  // per sweep: a plate is one print, not a batch
+constexpr double kFlapMargin = 4;  // calibrate.scad's flap_margin: the g-gap flap's distance from the sides
 }  // namespace
 
 std::vector<double> Sweep::values() const {
@@ -50,10 +50,14 @@ Sweep parse_sweep(const std::string& text, const std::string& option) {
     start = colon + 1;
   }
   Sweep s;
-  if (parts.size() == 1) s = {parts[0], 0, parts[0]};
-  else if (parts.size() == 3) s = {parts[0], parts[1], parts[2]};
-  else throw Error(usage);
-  if (!(s.from > 0) || s.from > 100 || s.to > 100) throw Error(option + " " + text + ": values must be lengths in (0, 100] mm");
+  if (parts.size() == 1)
+    s = {parts[0], 0, parts[0]};
+  else if (parts.size() == 3)
+    s = {parts[0], parts[1], parts[2]};
+  else
+    throw Error(usage);
+  if (!(s.from > 0) || s.from > 100 || s.to > 100)
+    throw Error(option + " " + text + ": values must be lengths in (0, 100] mm");
   if (s.step < 0 || (parts.size() == 3 && (!(s.step > 0) || s.to < s.from)))
     throw Error(option + " " + text + ": need FROM <= TO and a STEP > 0");
   if (s.values().size() > kMaxValues)
@@ -85,22 +89,26 @@ void check_plate(const Plate& p) {
   if (!(f.T_f > 0) || f.T_f >= T_min)
     throw Error("T_f = " + fmt_short(f.T_f) + " must be between 0 and the thinnest T, " + fmt_short(T_min));
   if (!(f.g > 0) || !(f.g_f > 0)) throw Error("g and g_f must be > 0");
-  if (kFlapMargin <= f.g + 0.4) throw Error("g = " + fmt_short(f.g) + " leaves no frame around the flap of the g-gap piece (g < 3.6)");
+  if (kFlapMargin <= f.g + 0.4)
+    throw Error("g = " + fmt_short(f.g) + " leaves no frame around the flap of the g-gap piece (g < 3.6)");
   if (p.piece_width < 16 || p.patch_length < 8)
     throw Error("pieces need a width of at least 16 mm and patches a length of at least 8 mm (labels and the flap)");
   if (p.spacing < 1) throw Error("the pieces need at least 1 mm between them");
   if (p.label_height < 0 || p.label_height > 1.5) throw Error("the label height must be in [0, 1.5] mm");
   const auto s = p.size();
   if (s[0] > f.bed[0] || s[1] > f.bed[1])
-    throw Error("the plate (" + fmt_short(s[0]) + " x " + fmt_short(s[1]) + " mm) does not fit the bed (" + fmt_short(f.bed[0]) +
-                " x " + fmt_short(f.bed[1]) + " mm): sweep fewer values, or make the pieces smaller (--width, --length)");
+    throw Error("the plate (" + fmt_short(s[0]) + " x " + fmt_short(s[1]) + " mm) does not fit the bed (" +
+                fmt_short(f.bed[0]) + " x " + fmt_short(f.bed[1]) +
+                " mm): sweep fewer values, or make the pieces smaller (--width, --length)");
 }
 
 std::string emit_calibration_scad(const Plate& p) {
   using kainjow::mustache::data;
   kainjow::mustache::mustache tmpl{std::string(resources::kCalibrateTemplate)};
   if (!tmpl.is_valid()) throw Error("internal: invalid calibrate template: " + tmpl.error_message());
-  auto sweep = [](const Sweep& s) { return fmt_exact(s.from) + ", " + fmt_exact(s.step) + ", " + fmt_exact(s.step > 0 ? s.to : s.from); };
+  auto sweep = [](const Sweep& s) {
+    return fmt_exact(s.from) + ", " + fmt_exact(s.step) + ", " + fmt_exact(s.step > 0 ? s.to : s.from);
+  };
   data d;
   d.set("version", std::string(POPUP90_VERSION));
   d.set("hash", std::string("0000000000000000"));
@@ -135,7 +143,9 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
   const std::string json = out.final_path("calibrate.json");
   out.plan_merged(
       "calibrate.json",
-      [=](const std::optional<std::string>& old) { return parameter_sets_text(old, json, sets, {"T", "T_f", "g", "g_f"}, force); },
+      [=](const std::optional<std::string>& old) {
+        return parameter_sets_text(old, json, sets, {"T", "T_f", "g", "g_f"}, force);
+      },
       [force](const std::string& path, const std::string& text) { check_parameter_sets_file(path, text, force); });
   out.plan("calibrate.stl");
   if (o.slice) out.plan("calibrate.gcode");
@@ -152,8 +162,10 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
     const std::string scad = out.staged("calibrate.scad"), stl = out.staged("calibrate.stl");
     write_file_atomic(scad, emit_calibration_scad(p));
     if (o.progress)
-      std::fprintf(stderr, "popup90: rendering %s (%zu pieces) with %s\n", r.scad.c_str(), p.pieces(), r.openscad_version.c_str());
-    const Mesh mesh = as_stored(render_to_mesh(os, scad, {}, out.scratch("calibrate.openscad.stl"), o.progress, &r.seconds));
+      std::fprintf(stderr, "popup90: rendering %s (%zu pieces) with %s\n", r.scad.c_str(), p.pieces(),
+                   r.openscad_version.c_str());
+    const Mesh mesh =
+        as_stored(render_to_mesh(os, scad, {}, out.scratch("calibrate.openscad.stl"), o.progress, &r.seconds));
     r.report = analyze(mesh);
     const auto fail = [&](const std::string& why) { throw Error(r.stl + ": " + why + "; not written"); };
     if (!r.report.closed_manifold()) fail("the plate is not closed and manifold: " + r.report.summary());
@@ -161,7 +173,8 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
       fail("the plate has " + std::to_string(r.report.components) + " pieces, expected " + std::to_string(p.pieces()));
     const Box3& b = r.report.bbox;
     if (std::fabs(b.min.z) > 1e-4) fail("the plate does not sit on the bed (z min = " + fmt_len(b.min.z) + ")");
-    if (b.max.x - b.min.x > f.bed[0] + 1e-6 || b.max.y - b.min.y > f.bed[1] + 1e-6) fail("the plate does not fit the bed");
+    if (b.max.x - b.min.x > f.bed[0] + 1e-6 || b.max.y - b.min.y > f.bed[1] + 1e-6)
+      fail("the plate does not fit the bed");
     write_stl_binary(stl, mesh);
     if (o.slice) {
       if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");
@@ -172,7 +185,8 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
       r.png = out.final_path("calibrate.png");
       if (o.progress) std::fprintf(stderr, "popup90: preview %s\n", r.png.c_str());
       // Folded part way, so the picture shows what the pieces are for.
-      preview_png(scad, out.staged("calibrate.png"), {"-D", "fold=50", "--camera=0,0,0,60,0,30,0"}, o.openscad, o.timeout);
+      preview_png(scad, out.staged("calibrate.png"), {"-D", "fold=50", "--camera=0,0,0,60,0,30,0"}, o.openscad,
+                  o.timeout);
     }
     r.files = out.commit();
   } catch (const Error& e) {

@@ -97,7 +97,8 @@ void install_interrupt_cleanup() {
   }
 }
 
-TrackedPath::TrackedPath(std::string path, bool directory) : path_(std::move(path)), directory_(directory), slot_(claim()) {
+TrackedPath::TrackedPath(std::string path, bool directory)
+    : path_(std::move(path)), directory_(directory), slot_(claim()) {
   if (slot_ < 0) return;
   if (path_.size() >= PATH_MAX) {
     release_slot(slot_);

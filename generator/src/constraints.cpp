@@ -10,13 +10,20 @@ namespace popup90 {
 
 const char* to_string(Rule r) {
   switch (r) {
-    case Rule::connectivity: return "connectivity";
-    case Rule::no_overlap: return "no overlap";
-    case Rule::maximum_size: return "maximum size";
-    case Rule::minimum_height: return "minimum height";
-    case Rule::minimum_width: return "minimum width";
-    case Rule::fold_length: return "fold length";
-    case Rule::sliver: return "sliver";
+    case Rule::connectivity:
+      return "connectivity";
+    case Rule::no_overlap:
+      return "no overlap";
+    case Rule::maximum_size:
+      return "maximum size";
+    case Rule::minimum_height:
+      return "minimum height";
+    case Rule::minimum_width:
+      return "minimum width";
+    case Rule::fold_length:
+      return "fold length";
+    case Rule::sliver:
+      return "sliver";
   }
   return "?";
 }
@@ -35,8 +42,8 @@ std::vector<std::string> violation_lines(const std::string& file, const std::vec
 }
 
 std::string Violation::str() const {
-  return (component == 0 ? std::string("base") : "component " + std::to_string(component)) + ": " +
-         to_string(rule) + ": " + message;
+  return (component == 0 ? std::string("base") : "component " + std::to_string(component)) + ": " + to_string(rule) +
+         ": " + message;
 }
 
 namespace {
@@ -76,7 +83,10 @@ std::vector<HingePiece> hinge_pieces(const Kinematics& k, const PrintParams& p, 
     const double c0 = cg.x0 - p.g, c1 = cg.x1 + p.g;
     std::vector<HingePiece> next;
     for (const auto& s : pieces) {
-      if (c1 <= s.x0 || c0 >= s.x1) { next.push_back(s); continue; }
+      if (c1 <= s.x0 || c0 >= s.x1) {
+        next.push_back(s);
+        continue;
+      }
       if (c0 > s.x0 + kTol) next.push_back({s.x0, c0});
       if (c1 < s.x1 - kTol) next.push_back({c1, s.x1});
     }
@@ -105,7 +115,8 @@ std::vector<Violation> check_constraints(const Design& d, const Kinematics& k) {
     if (g.id == 0) continue;
     const Rect f = k.footprint(g.id);
     if (f.x0 < card.x0 - kTol || f.x1 > card.x1 + kTol)
-      add(g.id, Rule::maximum_size, "x range " + range(f.x0, f.x1) + " leaves the base card " + range(card.x0, card.x1));
+      add(g.id, Rule::maximum_size,
+          "x range " + range(f.x0, f.x1) + " leaves the base card " + range(card.x0, card.x1));
     if (f.y0 < card.y0 - kTol || f.y1 > card.y1 + kTol)
       add(g.id, Rule::maximum_size,
           "flat footprint y " + range(f.y0, f.y1) + " leaves the base card " + range(card.y0, card.y1));
@@ -150,8 +161,8 @@ std::vector<Violation> check_constraints(const Design& d, const Kinematics& k) {
       for (int c : kids) kid_list += (kid_list.empty() ? "" : ", ") + std::to_string(c);
       if (pieces.empty()) {
         add(g.id, Rule::connectivity,
-            fold_name + " " + range(lo, hi) + " is severed: the cut-outs of component" + (kids.size() > 1 ? "s " : " ") +
-                kid_list + " (widened by g = " + fmt_len(p.g) + ") leave no hinge");
+            fold_name + " " + range(lo, hi) + " is severed: the cut-outs of component" +
+                (kids.size() > 1 ? "s " : " ") + kid_list + " (widened by g = " + fmt_len(p.g) + ") leave no hinge");
         continue;
       }
       for (const auto& s : pieces) {
@@ -160,8 +171,9 @@ std::vector<Violation> check_constraints(const Design& d, const Kinematics& k) {
         if (s.x1 - s.x0 < p.nozzle - kTol)
           add(g.id, Rule::fold_length,
               fold_name + " keeps a hinge of " + fmt_len(s.x1 - s.x0) + " mm at x " + range(s.x0, s.x1) +
-                  " < nozzle = " + fmt_len(p.nozzle) + (kids.empty() ? "" : " (next to component" +
-                  std::string(kids.size() > 1 ? "s " : " ") + kid_list + ")"));
+                  " < nozzle = " + fmt_len(p.nozzle) +
+                  (kids.empty() ? ""
+                                : " (next to component" + std::string(kids.size() > 1 ? "s " : " ") + kid_list + ")"));
       }
     }
   }
@@ -183,7 +195,8 @@ std::vector<Violation> check_constraints(const Design& d, const Kinematics& k) {
                 range(a.y0, a.y1) + " vs x " + range(b.x0, b.x1) + " y " + range(b.y0, b.y1) + ")");
       } else if (gap < p.g - kTol) {
         add(lo, Rule::no_overlap,
-            "flat footprint is " + fmt_len(gap) + " mm from component " + std::to_string(hi) + ", < g = " + fmt_len(p.g));
+            "flat footprint is " + fmt_len(gap) + " mm from component " + std::to_string(hi) +
+                ", < g = " + fmt_len(p.g));
       } else if (gy < 0 && A.parent != B.parent) {
         // Side by side in x (siblings are covered by the fold-length rule): the strip between
         // their cut-outs is gx − 2g wide.
@@ -205,7 +218,8 @@ std::vector<Violation> check_constraints(const Design& d, const Kinematics& k) {
       }
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const Violation& l, const Violation& r) { return l.component < r.component; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Violation& l, const Violation& r) { return l.component < r.component; });
   return out;
 }
 

@@ -1,8 +1,8 @@
 #include "popup90/csg.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 
 namespace popup90::csg {
@@ -57,10 +57,14 @@ std::string Expr::scad() const {
     const bool neg = v < 0;
     v = std::fabs(v);
     std::string term = scad_name(static_cast<Param>(i));
-    if (v == 0.5) term += " / 2";
-    else if (v != 1) term = num(v) + " * " + term;
-    if (first) out = (neg ? "-" : "") + term;
-    else out += (neg ? " - " : " + ") + term;
+    if (v == 0.5)
+      term += " / 2";
+    else if (v != 1)
+      term = num(v) + " * " + term;
+    if (first)
+      out = (neg ? "-" : "") + term;
+    else
+      out += (neg ? " - " : " + ") + term;
     first = false;
   }
   return out;
@@ -128,8 +132,12 @@ NodeP group(Node::Op op, std::vector<NodeP> kids, std::string comment) {
 }  // namespace
 
 NodeP unite(std::vector<NodeP> kids, std::string c) { return group(Node::Op::unite, std::move(kids), std::move(c)); }
-NodeP intersect(std::vector<NodeP> kids, std::string c) { return group(Node::Op::intersect, std::move(kids), std::move(c)); }
-NodeP subtract(std::vector<NodeP> kids, std::string c) { return group(Node::Op::subtract, std::move(kids), std::move(c)); }
+NodeP intersect(std::vector<NodeP> kids, std::string c) {
+  return group(Node::Op::intersect, std::move(kids), std::move(c));
+}
+NodeP subtract(std::vector<NodeP> kids, std::string c) {
+  return group(Node::Op::subtract, std::move(kids), std::move(c));
+}
 
 NodeP slab_node(const Slab& s) {
   Node n;

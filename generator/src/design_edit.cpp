@@ -51,7 +51,8 @@ FoldRef parse_fold_ref(const Design& d, const std::string& text) {
   const bool digits = !id.empty() && id.size() <= 10 && id.find_first_not_of("0123456789") == std::string::npos;
   const long long n = digits ? std::stoll(id) : 0;
   if (!digits || n > kMaxComponentId || (kind != "vertical" && kind != "horizontal"))
-    throw Error(quote_text(text) + ": expected a fold: base, ID.vertical (the foot of V(ID)) or ID.horizontal (the back of H(ID))");
+    throw Error(quote_text(text) +
+                ": expected a fold: base, ID.vertical (the foot of V(ID)) or ID.horizontal (the back of H(ID))");
   if (!d.find(static_cast<int>(n))) throw Error(quote_text(text) + ": component " + id + " is not in " + d.source_path);
   return {static_cast<int>(n), kind == "vertical" ? FoldKind::vertical : FoldKind::horizontal};
 }
@@ -78,9 +79,12 @@ int add_component(Design& d, FoldRef f, const Placement& p) {
   const Fold& F = k.fold_of(f.component, f.kind);
   std::vector<Span> spans = free_spans(d, k, f);
   const double least = d.print.nozzle;
-  spans.erase(std::remove_if(spans.begin(), spans.end(), [&](const Span& s) { return s.length() < least; }), spans.end());
-  if (spans.empty()) throw Error("fold " + to_string(f) + " has no free part of at least the nozzle width (" + len(least) + " mm)");
-  Span span = *std::max_element(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.length() < b.length(); });
+  spans.erase(std::remove_if(spans.begin(), spans.end(), [&](const Span& s) { return s.length() < least; }),
+              spans.end());
+  if (spans.empty())
+    throw Error("fold " + to_string(f) + " has no free part of at least the nozzle width (" + len(least) + " mm)");
+  Span span = *std::max_element(spans.begin(), spans.end(),
+                                [](const Span& a, const Span& b) { return a.length() < b.length(); });
   const double at = p.at ? *p.at - F.origin.x : 0;  // on the fold
   if (p.at) {
     // The span under the centre; past the fold's ends (a component may reach beyond its parent)
@@ -112,8 +116,7 @@ int add_component(Design& d, FoldRef f, const Placement& p) {
   for (const auto& o : d.components) top = std::max(top, o.id);
   c.id = top + 1;
   if (top >= kMaxComponentId)
-    for (c.id = 1; d.find(c.id); ++c.id) {
-    }
+    for (c.id = 1; d.find(c.id); ++c.id) {}
   d.components.push_back(c);
   return c.id;
 }

@@ -22,9 +22,12 @@ using json = nlohmann::json;
 
 const char* to_string(FoldKind k) {
   switch (k) {
-    case FoldKind::base: return "base";
-    case FoldKind::vertical: return "vertical";
-    case FoldKind::horizontal: return "horizontal";
+    case FoldKind::base:
+      return "base";
+    case FoldKind::vertical:
+      return "vertical";
+    case FoldKind::horizontal:
+      return "horizontal";
   }
   return "?";
 }
@@ -85,7 +88,8 @@ std::string print_value_problem(const std::string& name, double v) {
   if (!std::isfinite(v)) return "must be a finite number of mm (the " + std::string(r.what) + ")";
   if (v < r.min)
     return fmt_exact(v) + " mm is below " + fmt_exact(r.min) + " mm, the smallest " + r.what + " popup90 makes";
-  if (v > r.max) return fmt_exact(v) + " mm is above " + fmt_exact(r.max) + " mm, the largest " + r.what + " popup90 makes";
+  if (v > r.max)
+    return fmt_exact(v) + " mm is above " + fmt_exact(r.max) + " mm, the largest " + r.what + " popup90 makes";
   return "";
 }
 
@@ -102,7 +106,7 @@ double quantize(double v) { return std::round(v * kLengthGrid) / kLengthGrid; }
 namespace {
 
 constexpr double kMaxLength = 100000.0;  // 100 m: anything larger is a typo, not a pop-up
-constexpr size_t kMaxComponents = 1000;   // the checks are quadratic; 500 measured in bench/
+constexpr size_t kMaxComponents = 1000;  // the checks are quadratic; 500 measured in bench/
 constexpr size_t kMaxDesignBytes = 16u << 20;
 
 // Walks one JSON value with its path; errors carry "file: path: message".
@@ -115,9 +119,7 @@ class Reader {
   const json& value() const { return j_; }
   const std::string& path() const { return path_; }
 
-  Reader at(const std::string& key) const {
-    return Reader(j_.at(key), path_.empty() ? key : path_ + "." + key, file_);
-  }
+  Reader at(const std::string& key) const { return Reader(j_.at(key), path_.empty() ? key : path_ + "." + key, file_); }
   Reader at(size_t i) const { return Reader(j_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
 
   void expect_object(const std::set<std::string>& allowed, const std::set<std::string>& required) const {
@@ -153,7 +155,8 @@ class Reader {
   long integer(long min) const {
     if (!j_.is_number_integer()) fail("expected an integer, got " + describe_json(j_));
     const auto v = j_.get<long long>();
-    if (v < min || v > kMaxComponentId) fail("must be an integer >= " + std::to_string(min) + ", got " + describe_json(j_));
+    if (v < min || v > kMaxComponentId)
+      fail("must be an integer >= " + std::to_string(min) + ", got " + describe_json(j_));
     return static_cast<long>(v);
   }
   std::string string() const {
@@ -185,7 +188,8 @@ std::string stem_of(const std::string& path) {
   std::string f = path.substr(path.find_last_of('/') + 1);
   for (const char* ext : {".popup.json", ".json"}) {
     const std::string e = ext;
-    if (f.size() > e.size() && f.compare(f.size() - e.size(), e.size(), e) == 0) return f.substr(0, f.size() - e.size());
+    if (f.size() > e.size() && f.compare(f.size() - e.size(), e.size(), e) == 0)
+      return f.substr(0, f.size() - e.size());
   }
   return f;
 }
@@ -202,10 +206,12 @@ Design parse_design(const std::string& text, const std::string& file) {
   Design d;
   d.source_path = file;
   if (root.at("format").string() != "popup90/1")
-    root.at("format").fail("unsupported format " + quote_text(root.at("format").string()) + " (expected \"popup90/1\")");
+    root.at("format").fail("unsupported format " + quote_text(root.at("format").string()) +
+                           " (expected \"popup90/1\")");
   d.name = root.has("name") ? root.at("name").string() : stem_of(file);
   const Reader& named = root.has("name") ? root.at("name") : root;
-  if (d.name.empty() || d.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+  if (d.name.empty() ||
+      d.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
     named.fail("name " + quote_text(d.name) + " must be letters, digits, '_' or '-' (it names the output files)");
   // NAME.fold_000.png, the longest output name, must fit the file systems' 255 bytes.
   if (d.name.size() > kMaxNameLength)
@@ -247,14 +253,16 @@ Design parse_design(const std::string& text, const std::string& file) {
     opt("nozzle", d.print.nozzle);
     if (p.has("bed")) d.print.bed = p.at("bed").vec3(true);
     if (d.print.T_f >= d.print.T)
-      (p.has("T_f") ? p.at("T_f") : p).fail("hinge thickness T_f = " + fmt_len(d.print.T_f) +
-                                            " must be less than the patch thickness T = " + fmt_len(d.print.T));
+      (p.has("T_f") ? p.at("T_f") : p)
+          .fail("hinge thickness T_f = " + fmt_len(d.print.T_f) +
+                " must be less than the patch thickness T = " + fmt_len(d.print.T));
   }
 
   const Reader cs = root.at("components");
   if (!cs.value().is_array()) cs.fail("expected an array of components, got " + describe_json(cs.value()));
   if (cs.value().size() > kMaxComponents)
-    cs.fail(std::to_string(cs.value().size()) + " components, more than popup90's limit of " + std::to_string(kMaxComponents));
+    cs.fail(std::to_string(cs.value().size()) + " components, more than popup90's limit of " +
+            std::to_string(kMaxComponents));
   std::map<int, size_t> where;
   for (size_t i = 0; i < cs.value().size(); ++i) {
     const Reader c = cs.at(i);
@@ -269,7 +277,8 @@ Design parse_design(const std::string& text, const std::string& file) {
     k.height = quantize(c.at("height").length());
     k.depth = quantize(c.at("depth").length());
     if (auto [it, fresh] = where.emplace(k.id, i); !fresh)
-      c.at("id").fail("duplicate id " + std::to_string(k.id) + " (also components[" + std::to_string(it->second) + "])");
+      c.at("id").fail("duplicate id " + std::to_string(k.id) + " (also components[" + std::to_string(it->second) +
+                      "])");
     if (k.parent == k.id) c.at("parent").fail("component " + std::to_string(k.id) + " is its own parent");
     if ((k.fold == FoldKind::base) != (k.parent == 0))
       c.at("fold").fail(k.parent == 0 ? "a child of the base (parent 0) must use fold \"base\""
@@ -329,8 +338,8 @@ std::string design_to_json(const Design& d) {
     << ", \"depth\": " << len(d.base.depth) << "},\n";
   if (d.target) {
     const Target& t = *d.target;
-    o << "  \"target\": {\"file\": " << json(t.file).dump() << ", \"scale\": " << num(t.scale) << ", \"up\": \""
-      << t.up << "\", \"translate\": " << vec(t.translate) << "},\n";
+    o << "  \"target\": {\"file\": " << json(t.file).dump() << ", \"scale\": " << num(t.scale) << ", \"up\": \"" << t.up
+      << "\", \"translate\": " << vec(t.translate) << "},\n";
   }
   const PrintParams& p = d.print;
   o << "  \"print\": {\"T\": " << num(p.T) << ", \"T_f\": " << num(p.T_f) << ", \"g\": " << num(p.g)

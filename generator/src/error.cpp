@@ -1,7 +1,7 @@
 #include "popup90/error.hpp"
 
-#include <charconv>
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 
 namespace popup90 {
@@ -26,14 +26,18 @@ std::string quote_text(const std::string& s, size_t max) {
   const size_t n = std::min(s.size(), max);
   for (size_t i = 0; i < n; ++i) {
     const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c == '\n') o += "\\n";
-    else if (c == '\t') o += "\\t";
-    else if (c == '"' || c == '\\') o += '\\', o += static_cast<char>(c);
+    if (c == '\n')
+      o += "\\n";
+    else if (c == '\t')
+      o += "\\t";
+    else if (c == '"' || c == '\\')
+      o += '\\', o += static_cast<char>(c);
     else if (c < 0x20 || c == 0x7f) {
       char b[8];
       std::snprintf(b, sizeof b, "\\u%04x", c);
       o += b;
-    } else o += static_cast<char>(c);
+    } else
+      o += static_cast<char>(c);
   }
   return o + (s.size() > max ? "...\"" : "\"");
 }

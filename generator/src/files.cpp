@@ -111,13 +111,15 @@ bool file_exists(const std::string& path) {
 }
 
 bool same_file(const std::string& a, const std::string& b) {
-  struct stat x {}, y {};
+  struct stat x {
+  }, y{};
   return stat(a.c_str(), &x) == 0 && stat(b.c_str(), &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
 }
 
 void refuse_overwriting_input(const std::string& path, const std::string& input, const std::string& role) {
   if (!input.empty() && same_file(path, input))
-    throw Error(path + ": is " + role + " (" + input + "); popup90 never writes over its input: choose another output folder or name");
+    throw Error(path + ": is " + role + " (" + input +
+                "); popup90 never writes over its input: choose another output folder or name");
 }
 
 std::string resolve_links(const std::string& path) {
@@ -145,7 +147,8 @@ void ensure_directory(const std::string& dir) {
   if (lstat(dir.c_str(), &l) == 0 && S_ISLNK(l.st_mode) && !fs::exists(dir, ec))
     throw Error(dir + ": is a symbolic link to a missing folder (" + fs::read_symlink(dir, ec).string() + ")");
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw Error(dir + ": cannot create the output folder: " + (ec ? ec.message() : "a file is in the way"));
+  if (ec || !fs::is_directory(dir))
+    throw Error(dir + ": cannot create the output folder: " + (ec ? ec.message() : "a file is in the way"));
 }
 
 namespace {
@@ -193,7 +196,8 @@ class InterruptsHeld {
 
 std::string temp_name_in(const std::string& dir) {
   static std::atomic<unsigned> counter{0};
-  return (fs::path(dir) / (".popup90-" + host_tag() + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".tmp"))
+  return (fs::path(dir) /
+          (".popup90-" + host_tag() + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".tmp"))
       .string();
 }
 
@@ -232,7 +236,8 @@ Replacement prepare_replacement(const std::string& tmp, const std::string& path)
   const bool exists = stat(r.real.c_str(), &st) == 0;
   if (exists && !S_ISREG(st.st_mode)) throw Error(path + ": " + what_is(st) + "; not replacing it");
   r.in_place = exists && st.st_nlink > 1;
-  struct stat t {}, d {};
+  struct stat t {
+  }, d{};
   if (!r.in_place && stat(tmp.c_str(), &t) == 0 && stat(folder_of(r.real).c_str(), &d) == 0 && t.st_dev != d.st_dev) {
     // A link to another file system: the complete copy goes there first (rename cannot cross).
     r.tmp = temp_name_in(folder_of(r.real));
@@ -259,7 +264,8 @@ void finish_replacement(const Replacement& r) {
     const std::string kept = r.real + ".new";
     std::error_code ec;
     fs::copy_file(r.tmp, kept, fs::copy_options::overwrite_existing, ec);
-    throw Error(r.path + ": cannot write: " + errno_text(e) + (ec ? "" : " (its complete new text is in " + kept + ")"));
+    throw Error(r.path + ": cannot write: " + errno_text(e) +
+                (ec ? "" : " (its complete new text is in " + kept + ")"));
   }
   close(fd);
   unlink(r.tmp.c_str());
@@ -285,7 +291,8 @@ void replace_with(const std::string& tmp, const std::string& path) {
 void write_file_atomic(const std::string& path, const std::string& content) {
   const std::string real = resolve_links(path);
   struct stat st {};
-  if (stat(real.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) throw Error(path + ": " + what_is(st) + "; not replacing it");
+  if (stat(real.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    throw Error(path + ": " + what_is(st) + "; not replacing it");
   TrackedPath tmp(temp_name_in(folder_of(real)));
   write_new(tmp.path(), content, path);
   replace_with(tmp.path(), real);

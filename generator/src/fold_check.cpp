@@ -25,11 +25,10 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 K::Point_3 pt(const Vec3& v) { return {v.x, v.y, v.z}; }
 Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
-
 struct Body {
   PatchRef ref;
-  std::vector<Vec3> pts;                              // 90° frame
-  std::vector<std::pair<uint32_t, uint32_t>> edges;   // each once
+  std::vector<Vec3> pts;                             // 90° frame
+  std::vector<std::pair<uint32_t, uint32_t>> edges;  // each once
   Tris tris;
   std::unique_ptr<Tree> tree;
   Box3 box;
@@ -46,7 +45,8 @@ double axis_distance(const Vec3& w, const Vec3& a) { return std::hypot(w.y - a.y
 
 }  // namespace
 
-FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vector<PatchBody>& in, const FoldCheckOptions& o) {
+FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vector<PatchBody>& in,
+                     const FoldCheckOptions& o) {
   const double zone = o.hinge_zone > 0 ? o.hinge_zone : 2 * p.T + p.g_f;
   std::vector<Body> bodies;
   for (const auto& pb : in) {
@@ -114,7 +114,8 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
     auto world_box = [&](const Body& b, const Pose& ps) {
       Box3 r{Vec3(1e300), Vec3(-1e300)};
       for (int c = 0; c < 8; ++c) {
-        const Vec3 q((c & 1) ? b.box.max.x : b.box.min.x, (c & 2) ? b.box.max.y : b.box.min.y, (c & 4) ? b.box.max.z : b.box.min.z);
+        const Vec3 q((c & 1) ? b.box.max.x : b.box.min.x, (c & 2) ? b.box.max.y : b.box.min.y,
+                     (c & 4) ? b.box.max.z : b.box.min.z);
         const Vec3 w = ps.apply(q);
         r.min = glm::min(r.min, w), r.max = glm::max(r.max, w);
       }
@@ -183,7 +184,8 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
     return std::any_of(hinges.begin(), hinges.end(), [&](const Hinge& h) { return h.i == i && h.j == j; });
   };
   auto contact_of = [&](size_t i, size_t j, double theta, const Meet& m) {
-    return FoldContact{patch_name(bodies[i].ref), patch_name(bodies[j].ref), joined(i, j), theta, m.clearance, m.crossing, m.where};
+    return FoldContact{
+        patch_name(bodies[i].ref), patch_name(bodies[j].ref), joined(i, j), theta, m.clearance, m.crossing, m.where};
   };
   auto bad = [&](const Meet& m) { return m.crossing || m.clearance < o.contact; };
 
@@ -215,8 +217,10 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
             const double mid = 0.5 * (lo + hi);
             const auto mm = measure(i, j, poses_at(mid));
             out.poses++;
-            if (mm && bad(*mm)) hi = mid, at = *mm;
-            else lo = mid;
+            if (mm && bad(*mm))
+              hi = mid, at = *mm;
+            else
+              lo = mid;
           }
           out.interferences.push_back(contact_of(i, j, hi, at));
         }
@@ -233,8 +237,10 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
     };
     double c = b - phi * (b - a), d = a + phi * (b - a), fc = f(c), fd = f(d);
     for (int it = 0; it < 16; ++it) {
-      if (fc < fd) b = d, d = c, fd = fc, c = b - phi * (b - a), fc = f(c);
-      else a = c, c = d, fc = fd, d = a + phi * (b - a), fd = f(d);
+      if (fc < fd)
+        b = d, d = c, fd = fc, c = b - phi * (b - a), fc = f(c);
+      else
+        a = c, c = d, fc = fd, d = a + phi * (b - a), fd = f(d);
     }
     const double t = fc < fd ? c : d, ft = std::min(fc, fd);
     if (ft < out.closest.clearance) out.closest.clearance = ft, out.closest.theta = t;

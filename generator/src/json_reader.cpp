@@ -11,17 +11,22 @@ namespace popup90 {
 using json = nlohmann::json;
 
 std::string json_path_key(const std::string& k) {
-  return !k.empty() && k.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") == std::string::npos
+  return !k.empty() && k.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
+                           std::string::npos
              ? k
              : quote_text(k);
 }
 
 std::string describe_json(const json& j) {
   switch (j.type()) {
-    case json::value_t::string: return quote_text(j.get_ref<const std::string&>());
-    case json::value_t::array: return "an array of " + std::to_string(j.size()) + (j.size() == 1 ? " value" : " values");
-    case json::value_t::object: return "an object of " + std::to_string(j.size()) + (j.size() == 1 ? " key" : " keys");
-    default: return j.dump();  // a number, true, false or null: short
+    case json::value_t::string:
+      return quote_text(j.get_ref<const std::string&>());
+    case json::value_t::array:
+      return "an array of " + std::to_string(j.size()) + (j.size() == 1 ? " value" : " values");
+    case json::value_t::object:
+      return "an object of " + std::to_string(j.size()) + (j.size() == 1 ? " key" : " keys");
+    default:
+      return j.dump();  // a number, true, false or null: short
   }
 }
 
@@ -85,8 +90,10 @@ class StrictSax {
     for (size_t i = 0; i < frames_.size(); ++i) {
       if (i == 8) return p + "...";  // deep enough to find it
       const Frame& f = frames_[i];
-      if (f.array) p += "[" + std::to_string(f.index == 0 ? 0 : f.index - 1) + "]";
-      else if (!f.key.empty()) p += (p.empty() ? "" : ".") + shown(f.key);
+      if (f.array)
+        p += "[" + std::to_string(f.index == 0 ? 0 : f.index - 1) + "]";
+      else if (!f.key.empty())
+        p += (p.empty() ? "" : ".") + shown(f.key);
     }
     return p;
   }
@@ -95,8 +102,10 @@ class StrictSax {
     std::string p;
     for (size_t i = 0; i + 1 < frames_.size(); ++i) {
       const Frame& f = frames_[i];
-      if (f.array) p += "[" + std::to_string(f.index - 1) + "]";
-      else p += (p.empty() ? "" : ".") + shown(f.key);
+      if (f.array)
+        p += "[" + std::to_string(f.index - 1) + "]";
+      else
+        p += (p.empty() ? "" : ".") + shown(f.key);
     }
     return p;
   }
@@ -106,7 +115,8 @@ class StrictSax {
   }
   void bounded(const std::string& s) const {
     if (s.size() > limits_.string)
-      fail("a string of " + std::to_string(s.size()) + " bytes, more than the limit of " + std::to_string(limits_.string));
+      fail("a string of " + std::to_string(s.size()) + " bytes, more than the limit of " +
+           std::to_string(limits_.string));
   }
   // A value starts: count it in the array it is an element of.
   bool element() {
@@ -142,8 +152,10 @@ json parse_json_strict(const std::string& text, const std::string& file, const J
   } catch (const json::parse_error& e) {
     size_t line = 1, col = 1;
     for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') line++, col = 1;
-      else col++;
+      if (text[i] == '\n')
+        line++, col = 1;
+      else
+        col++;
     }
     std::string what = e.what();
     if (auto pos = what.find("syntax error"); pos != std::string::npos) what = what.substr(pos);

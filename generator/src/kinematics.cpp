@@ -29,9 +29,7 @@ glm::dmat3 rot_x(double deg) {
 }
 }  // namespace
 
-Vec3 fold_motion(double theta, const Vec3& p) {
-  return {p.x, p.y - p.z * cosd(theta), p.z * sind_exact(theta)};
-}
+Vec3 fold_motion(double theta, const Vec3& p) { return {p.x, p.y - p.z * cosd(theta), p.z * sind_exact(theta)}; }
 
 Kinematics::Kinematics(const Design& d) {
   ComponentGeometry base;
@@ -62,9 +60,7 @@ Kinematics::Kinematics(const Design& d) {
     g.level = P.level + 1;
     g.a = c.height;
     g.b = c.depth;
-    const Fold& F = c.fold == FoldKind::base ? P.vfold
-                    : c.fold == FoldKind::vertical ? P.vfold
-                                                   : P.hfold;
+    const Fold& F = c.fold == FoldKind::base ? P.vfold : c.fold == FoldKind::vertical ? P.vfold : P.hfold;
     g.attached = F;
     g.x0 = F.origin.x + c.x;
     g.x1 = g.x0 + c.width;
@@ -94,8 +90,7 @@ Kinematics::Kinematics(const Design& d) {
     comps_[index_[c.parent]].children.push_back(c.id);
   }
   for (auto& g : comps_)
-    std::sort(g.children.begin(), g.children.end(),
-              [&](int l, int r) { return component(l).x0 < component(r).x0; });
+    std::sort(g.children.begin(), g.children.end(), [&](int l, int r) { return component(l).x0 < component(r).x0; });
 }
 
 const ComponentGeometry& Kinematics::component(int id) const {
@@ -133,8 +128,7 @@ std::array<Vec3, 4> Kinematics::rect90(PatchRef p) const {
 
 Rect Kinematics::flat_rect(PatchRef p) const {
   const ComponentGeometry& g = component(p.component);
-  if (p.component == 0)
-    return p.kind == PatchKind::vertical ? Rect{g.x0, g.x1, 0, g.a} : Rect{g.x0, g.x1, -g.b, 0};
+  if (p.component == 0) return p.kind == PatchKind::vertical ? Rect{g.x0, g.x1, 0, g.a} : Rect{g.x0, g.x1, -g.b, 0};
   return p.kind == PatchKind::vertical ? Rect{g.x0, g.x1, g.Y_V, g.Y_C} : Rect{g.x0, g.x1, g.Y_C, g.Y_H};
 }
 

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numeric>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 
 #include "popup90/error.hpp"
@@ -79,11 +79,14 @@ Mesh read_stl(const std::string& path) {
   // then a wrong triangle count must be said as such (text has no NUL bytes).
   const bool text = data.compare(0, 5, "solid") == 0 && data.find('\0', 0) == std::string::npos;
   if (!text) {
-    if (data.size() < 84) throw Error(path + ": not an STL file (" + std::to_string(data.size()) + " bytes, no 'solid' and shorter than a binary STL header)");
+    if (data.size() < 84)
+      throw Error(path + ": not an STL file (" + std::to_string(data.size()) +
+                  " bytes, no 'solid' and shorter than a binary STL header)");
     uint32_t n;
     std::memcpy(&n, data.data() + 80, 4);
-    throw Error(path + ": binary STL header says " + std::to_string(n) + " triangles (" + std::to_string(84 + 50ull * n) +
-                " bytes) but the file has " + std::to_string(data.size()) + " bytes: truncated, or not an STL file");
+    throw Error(path + ": binary STL header says " + std::to_string(n) + " triangles (" +
+                std::to_string(84 + 50ull * n) + " bytes) but the file has " + std::to_string(data.size()) +
+                " bytes: truncated, or not an STL file");
   }
   std::istringstream in(data);
   std::string tok;
@@ -201,7 +204,10 @@ MeshReport analyze(const Mesh& m) {
   };
   auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; };
   for (const auto& t : m.triangles) {
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) { r.degenerate_triangles++; continue; }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+      r.degenerate_triangles++;
+      continue;
+    }
     const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
     r.volume += glm::dot(a, glm::cross(b, c)) / 6.0;
     for (int k = 0; k < 3; ++k) {
@@ -222,9 +228,12 @@ MeshReport analyze(const Mesh& m) {
     i = j;
     if (a > b && bwd > 0) continue;  // counted from the other side
     const int uses = fwd + bwd;
-    if (uses == 1) r.boundary_edges++;
-    else if (uses > 2) r.nonmanifold_edges++;
-    else if (fwd != 1 || bwd != 1) r.misoriented_edges++;
+    if (uses == 1)
+      r.boundary_edges++;
+    else if (uses > 2)
+      r.nonmanifold_edges++;
+    else if (fwd != 1 || bwd != 1)
+      r.misoriented_edges++;
   }
   // Vertex fans: triangles around a vertex must form one edge-connected fan.
   std::vector<std::vector<uint32_t>> around(m.vertices.size());
@@ -247,8 +256,10 @@ MeshReport analyze(const Mesh& m) {
       for (uint32_t o : m.triangles[ts[i]]) {
         if (o == v) continue;
         auto it = std::find_if(by_other.begin(), by_other.end(), [&](const auto& e) { return e.first == o; });
-        if (it == by_other.end()) by_other.emplace_back(o, static_cast<int>(i));
-        else p[f(static_cast<int>(i))] = f(it->second);
+        if (it == by_other.end())
+          by_other.emplace_back(o, static_cast<int>(i));
+        else
+          p[f(static_cast<int>(i))] = f(it->second);
       }
     int fans = 0;
     for (size_t i = 0; i < ts.size(); ++i) fans += f(static_cast<int>(i)) == static_cast<int>(i);
@@ -279,7 +290,8 @@ std::vector<Mesh> split_components(const Mesh& m) {
     Mesh& pm = out[piece];
     std::array<uint32_t, 3> lt;
     for (int k = 0; k < 3; ++k) {
-      if (local[t[k]] == UINT32_MAX) local[t[k]] = static_cast<uint32_t>(pm.vertices.size()), pm.vertices.push_back(m.vertices[t[k]]);
+      if (local[t[k]] == UINT32_MAX)
+        local[t[k]] = static_cast<uint32_t>(pm.vertices.size()), pm.vertices.push_back(m.vertices[t[k]]);
       lt[k] = local[t[k]];
     }
     pm.triangles.push_back(lt);
@@ -292,7 +304,7 @@ namespace {
 bool ray_hit(const Mesh& m, const std::array<uint32_t, 3>& t, double x, double y, double* z, int* side) {
   const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
   const double d = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);  // 2 x signed xy area
-  if (d == 0) return false;  // vertical triangle: the ray grazes it
+  if (d == 0) return false;                                                // vertical triangle: the ray grazes it
   const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / d;
   const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / d;
   if (l1 < 0 || l2 < 0 || l1 + l2 > 1) return false;
@@ -304,7 +316,9 @@ bool ray_hit(const Mesh& m, const std::array<uint32_t, 3>& t, double x, double y
 std::vector<std::pair<double, double>> intervals_of(std::vector<std::pair<double, int>>& hits) {
   std::sort(hits.begin(), hits.end());
   hits.erase(std::unique(hits.begin(), hits.end(),
-                         [](const auto& p, const auto& q) { return p.second == q.second && std::abs(p.first - q.first) < 1e-9; }),
+                         [](const auto& p, const auto& q) {
+                           return p.second == q.second && std::abs(p.first - q.first) < 1e-9;
+                         }),
              hits.end());
   std::vector<std::pair<double, double>> out;
   int depth = 0;
@@ -352,7 +366,8 @@ class ColumnIndex {
   std::vector<std::vector<uint32_t>> cells_;
 };
 
-size_t voxels_in(const std::vector<std::pair<double, double>>& iv, double z0, double h, size_t nz, std::vector<char>& col) {
+size_t voxels_in(const std::vector<std::pair<double, double>>& iv, double z0, double h, size_t nz,
+                 std::vector<char>& col) {
   std::fill(col.begin(), col.end(), 0);
   size_t n = 0;
   for (auto [a, b] : iv) {
@@ -391,8 +406,10 @@ Intervals clip_merge(Intervals iv, double z0, double z1) {
   for (auto [a, b] : iv) {
     a = std::max(a, z0), b = std::min(b, z1);
     if (b <= a) continue;
-    if (!out.empty() && a <= out.back().second) out.back().second = std::max(out.back().second, b);
-    else out.emplace_back(a, b);
+    if (!out.empty() && a <= out.back().second)
+      out.back().second = std::max(out.back().second, b);
+    else
+      out.emplace_back(a, b);
   }
   return out;
 }

@@ -196,9 +196,15 @@ ESM boolean(const ESM& a, const ESM& b, Bool op) {
   ESM A = a, B = b, out;
   bool ok = false;
   switch (op) {
-    case Bool::unite: ok = PMP::corefine_and_compute_union(A, B, out); break;
-    case Bool::intersect: ok = PMP::corefine_and_compute_intersection(A, B, out); break;
-    case Bool::subtract: ok = PMP::corefine_and_compute_difference(A, B, out); break;
+    case Bool::unite:
+      ok = PMP::corefine_and_compute_union(A, B, out);
+      break;
+    case Bool::intersect:
+      ok = PMP::corefine_and_compute_intersection(A, B, out);
+      break;
+    case Bool::subtract:
+      ok = PMP::corefine_and_compute_difference(A, B, out);
+      break;
   }
   if (!ok) throw Error("native engine: a boolean produced a non-manifold result");
   return out;
@@ -232,8 +238,7 @@ ESM subtract_all(const ESM& a, std::vector<const ESM*> cuts) {
         level = std::move(next);
       }
       return boolean(a, level[0], Bool::subtract);
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
   }
   ESM r = a;
   for (const ESM* m : cuts) r = boolean(r, *m, Bool::subtract);
@@ -249,7 +254,7 @@ struct NativeEngine::State {
   bool has_target = false;
   std::map<std::string, Solid> modules;
   std::map<const csg::Node*, std::pair<csg::NodeP, Solid>> cache;  // holds the node: its address stays unique
-  std::map<std::pair<double, double>, ESM> crops;                   // x range -> target within it
+  std::map<std::pair<double, double>, ESM> crops;                  // x range -> target within it
 
   // The target cut to an x range around `b` (all of it when the range is most of it). Every
   // region a patch meets the target in lies within its component's x range, so X ∩ target =
@@ -275,7 +280,8 @@ struct NativeEngine::State {
       if (k.first <= r.first && k.second >= r.second && k.second - k.first < best) src = &m, best = k.second - k.first;
     if (src->number_of_faces() == 0) return crops[r] = ESM();  // no target there
     const CGAL::Bbox_3 t = PMP::bbox(*src);
-    ESM m = boolean(*src, box_mesh(r.first, r.second, t.ymin() - 1, t.ymax() + 1, t.zmin() - 1, t.zmax() + 1), Bool::intersect);
+    ESM m = boolean(*src, box_mesh(r.first, r.second, t.ymin() - 1, t.ymax() + 1, t.zmin() - 1, t.zmax() + 1),
+                    Bool::intersect);
     return crops[r] = std::move(m);
   }
   const ESM& target_around(const CGAL::Bbox_3& b) {
@@ -325,7 +331,9 @@ EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_f
 }
 }  // namespace
 
-Solid NativeEngine::unite(const Solid& a, const Solid& b) const { return wrap(boolean(a.impl().m, b.impl().m, Bool::unite)); }
+Solid NativeEngine::unite(const Solid& a, const Solid& b) const {
+  return wrap(boolean(a.impl().m, b.impl().m, Bool::unite));
+}
 Solid NativeEngine::intersect(const Solid& a, const Solid& b) const {
   return wrap(boolean(a.impl().m, b.impl().m, Bool::intersect));
 }
@@ -351,8 +359,10 @@ ClipperLib::Paths NativeEngine::outline_rings(const csg::Node& n) {
   for (const auto& f : n.fill) grown.push_back(to_path(f));
   ClipperLib::Clipper band;
   band.AddPaths(grown, ClipperLib::ptSubject, true);
-  band.AddPath(to_path({{n.cut.x0.eval(p), n.cut.y0.eval(p)}, {n.cut.x1.eval(p), n.cut.y0.eval(p)},
-                        {n.cut.x1.eval(p), n.cut.y1.eval(p)}, {n.cut.x0.eval(p), n.cut.y1.eval(p)}}),
+  band.AddPath(to_path({{n.cut.x0.eval(p), n.cut.y0.eval(p)},
+                        {n.cut.x1.eval(p), n.cut.y0.eval(p)},
+                        {n.cut.x1.eval(p), n.cut.y1.eval(p)},
+                        {n.cut.x0.eval(p), n.cut.y1.eval(p)}}),
                ClipperLib::ptClip, true);
   band.Execute(ClipperLib::ctIntersection, kept, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   ClipperLib::CleanPolygons(kept, 10);
@@ -390,7 +400,8 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
   ESM r;
   switch (n.op) {
     case Op::intersect:
-      if (st_->has_target && std::any_of(n.kids.begin(), n.kids.end(), [](const csg::NodeP& k) { return k->op == Op::target; })) {
+      if (st_->has_target &&
+          std::any_of(n.kids.begin(), n.kids.end(), [](const csg::NodeP& k) { return k->op == Op::target; })) {
         bool first = true;
         for (const auto& k : n.kids) {
           if (k->op == Op::target) continue;
@@ -448,12 +459,14 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
     case Op::outline_cut: {
       for (const auto& ring : outline_rings(n)) {
         if (!ClipperLib::Orientation(ring) || ring.size() < 3) continue;  // holes are filled
-        const ESM pr = prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
+        const ESM pr =
+            prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
         r = boolean(r, pr, Bool::unite);
       }
       break;
     }
-    case Op::call: break;  // handled above
+    case Op::call:
+      break;  // handled above
   }
   const Solid out = wrap(std::move(r));
   st_->cache[&n] = {np, out};
@@ -490,7 +503,9 @@ ESM component_body(NativeEngine& e, const csg::PatchSolid& a, const csg::PatchSo
   split_body(a.body, pa, ca);
   split_body(b.body, pb, cb);
   const Solid A = e.eval(pa), B = e.eval(pb);
-  auto has = [](const std::vector<csg::NodeP>& v, const csg::NodeP& c) { return std::find(v.begin(), v.end(), c) != v.end(); };
+  auto has = [](const std::vector<csg::NodeP>& v, const csg::NodeP& c) {
+    return std::find(v.begin(), v.end(), c) != v.end();
+  };
   auto apart = [&](const std::vector<csg::NodeP>& cuts, const std::vector<csg::NodeP>& others, const Solid& other) {
     if (other.empty()) return true;
     const CGAL::Bbox_3 bo = PMP::bbox(other.impl().m);
@@ -501,7 +516,8 @@ ESM component_body(NativeEngine& e, const csg::PatchSolid& a, const csg::PatchSo
     }
     return true;
   };
-  if (!apart(ca, cb, B) || !apart(cb, ca, A)) return boolean(e.eval(a.body).impl().m, e.eval(b.body).impl().m, Bool::unite);
+  if (!apart(ca, cb, B) || !apart(cb, ca, A))
+    return boolean(e.eval(a.body).impl().m, e.eval(b.body).impl().m, Bool::unite);
   std::vector<Solid> keep;
   for (const auto& c : ca) keep.push_back(e.eval(c));
   for (const auto& c : cb)
@@ -542,10 +558,13 @@ Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
   // target grazes a slab plane) that rounding pinches. Collapse such needles and flip such caps,
   // from the gentlest setting up, keeping a result only if it changes the volume by < 0.01%.
   const double vol = volume_of(all);
-  const struct { double cap_deg, needle, length; } steps[] = {{179.99, 1e3, 1e-5}, {179.9, 1e3, 1e-4}, {178, 100, 1e-3}};
+  const struct {
+    double cap_deg, needle, length;
+  } steps[] = {{179.99, 1e3, 1e-5}, {179.9, 1e3, 1e-4}, {178, 100, 1e-3}};
   for (const auto& st : steps) {
     ESM fixed = all;
-    PMP::experimental::remove_almost_degenerate_faces(fixed, std::cos(st.cap_deg * CGAL_PI / 180.0), st.needle, st.length);
+    PMP::experimental::remove_almost_degenerate_faces(fixed, std::cos(st.cap_deg * CGAL_PI / 180.0), st.needle,
+                                                      st.length);
     if (std::abs(volume_of(fixed) - vol) > 1e-4 * std::abs(vol)) continue;
     Mesh m = wrap(std::move(fixed)).mesh();
     if (analyze(as_stored(m)).closed_manifold()) return m;

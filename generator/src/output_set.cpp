@@ -56,8 +56,8 @@ std::string OutputSet::final_path(const std::string& name) const {
 void OutputSet::check(const std::string& name, const Planned& p) const {
   const std::string path = final_path(name);
   if (const size_t max = name_max(dir_); name.size() > max)
-    throw Error(path + ": a file name of " + std::to_string(name.size()) + " bytes, more than the file system allows (" +
-                std::to_string(max) + "): choose a shorter name");
+    throw Error(path + ": a file name of " + std::to_string(name.size()) +
+                " bytes, more than the file system allows (" + std::to_string(max) + "): choose a shorter name");
   const std::string real = resolve_links(path);
   std::error_code ec;
   // A plain name in a folder still to be made is fine; anything else must be writable now.
@@ -90,7 +90,8 @@ void OutputSet::make_staging() {
     if (p == p.parent_path()) break;
   }
   ensure_directory(dir_);
-  for (auto it = missing.rbegin(); it != missing.rend(); ++it) created_.push_back(std::make_unique<TrackedPath>(it->string(), true));
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it)
+    created_.push_back(std::make_unique<TrackedPath>(it->string(), true));
   remove_stale_temps(dir_);
   const std::string s = temp_name_in(dir_);
   if (mkdir(s.c_str(), 0700) != 0) throw Error(dir_ + ": cannot write in the output folder: " + std::strerror(errno));

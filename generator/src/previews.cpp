@@ -68,7 +68,8 @@ std::vector<std::string> write_previews(const std::string& scad, const std::stri
   std::vector<std::string> out;
   const std::string folded = "--camera=0,0,0,65,0,25,0";
   tell(path(".folded.png"));
-  png(prefix, {"-D", "part=\"folded\"", "-D", "theta=90", "-D", "show_target=true", folded, scad}, path(".folded.png"), o.timeout);
+  png(prefix, {"-D", "part=\"folded\"", "-D", "theta=90", "-D", "show_target=true", folded, scad}, path(".folded.png"),
+      o.timeout);
   out.push_back(path(".folded.png"));
   tell(path(".135.png"));
   png(prefix, {"-D", "part=\"folded\"", "-D", "theta=135", folded, scad}, path(".135.png"), o.timeout);

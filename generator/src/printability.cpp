@@ -28,8 +28,10 @@ std::vector<Gap> gaps_of(const Kinematics& k, const PrintParams& p) {
     const std::string id = "component " + std::to_string(c.id);
     const std::vector<HingePiece> whole{{c.x0, c.x1}};
     // Vertical patches run toward +y' from their concave fold, horizontal ones toward −y'.
-    out.push_back({"the concave fold of the vertical patch of " + id, hinge_pieces(k, p, c.id, PatchKind::vertical), c.Y_V + p.g_f / 2});
-    out.push_back({"the concave fold of the horizontal patch of " + id, hinge_pieces(k, p, c.id, PatchKind::horizontal), c.Y_H - p.g_f / 2});
+    out.push_back({"the concave fold of the vertical patch of " + id, hinge_pieces(k, p, c.id, PatchKind::vertical),
+                   c.Y_V + p.g_f / 2});
+    out.push_back({"the concave fold of the horizontal patch of " + id, hinge_pieces(k, p, c.id, PatchKind::horizontal),
+                   c.Y_H - p.g_f / 2});
     out.push_back({"the convex fold of " + id + " (vertical side)", whole, c.Y_C - p.g_f / 4});
     out.push_back({"the convex fold of " + id + " (horizontal side)", whole, c.Y_C + p.g_f / 4});
   }
@@ -46,7 +48,8 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
   const Vec3 size = mr.bbox.max - mr.bbox.min;
   if (size.x > p.bed[0] + 1e-6 || size.y > p.bed[1] + 1e-6 || size.z > p.bed[2] + 1e-6)
     r.problems.push_back("the print (" + fmt_len(size.x) + " x " + fmt_len(size.y) + " x " + fmt_len(size.z) +
-                         " mm) does not fit the bed (" + fmt_len(p.bed[0]) + " x " + fmt_len(p.bed[1]) + " x " + fmt_len(p.bed[2]) + " mm)");
+                         " mm) does not fit the bed (" + fmt_len(p.bed[0]) + " x " + fmt_len(p.bed[1]) + " x " +
+                         fmt_len(p.bed[2]) + " mm)");
 
   // Hinge webs: along each gap's centre line the material must be nothing (a cut) or exactly the
   // web, T_f thick at the top of the print; runs of web are the hinge pieces.
@@ -67,7 +70,8 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
         const double x = std::min(piece.x0 + (i + 0.5) * step, piece.x1 - 1e-6);
         const auto iv = z_intervals(print, x, g.y);
         bool web = false;
-        if (iv.size() == 1 && std::abs(iv[0].second - p.T) < tol && std::abs(iv[0].second - iv[0].first - p.T_f) < tol) {
+        if (iv.size() == 1 && std::abs(iv[0].second - p.T) < tol &&
+            std::abs(iv[0].second - iv[0].first - p.T_f) < tol) {
           web = true;
           thick += iv[0].second - iv[0].first, samples++;
         } else if (!iv.empty()) {
@@ -89,7 +93,8 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
     // Pieces shorter than a nozzle cannot be printed as webs (sampling: ± one step).
     for (double l : lengths)
       if (l + step < p.nozzle)
-        r.problems.push_back(g.name + ": a hinge piece is " + fmt_len(l) + " mm long (< nozzle " + fmt_len(p.nozzle) + ")");
+        r.problems.push_back(g.name + ": a hinge piece is " + fmt_len(l) + " mm long (< nozzle " + fmt_len(p.nozzle) +
+                             ")");
     r.hinges.push_back(h);
   }
 
@@ -98,7 +103,8 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
   ClipperLib::Paths top;
   for (const Ring& ring : project_up(print)) {
     ClipperLib::Path pth;
-    for (const auto& q : ring) pth.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
+    for (const auto& q : ring)
+      pth.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
     top.push_back(pth);
   }
   const double half = p.nozzle / 2 * kClipperUnitsPerMm;
@@ -120,21 +126,24 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
     return std::count_if(ps.begin(), ps.end(), [](const ClipperLib::Path& q) { return ClipperLib::Orientation(q); });
   };
   if (outers(opened) > outers(top))
-    r.problems.push_back("a bridge of material narrower than the nozzle (" + fmt_len(p.nozzle) + " mm) joins parts of the print");
+    r.problems.push_back("a bridge of material narrower than the nozzle (" + fmt_len(p.nozzle) +
+                         " mm) joins parts of the print");
   for (const auto& pth : lost) {
     const double a = std::abs(ClipperLib::Area(pth)) / mm2;
     if (a < 0.01) continue;  // too small for a slicer to print anything
     ClipperLib::cInt x0 = pth[0].X, x1 = x0, y0 = pth[0].Y, y1 = y0;
-    for (const auto& q : pth) x0 = std::min(x0, q.X), x1 = std::max(x1, q.X), y0 = std::min(y0, q.Y), y1 = std::max(y1, q.Y);
+    for (const auto& q : pth)
+      x0 = std::min(x0, q.X), x1 = std::max(x1, q.X), y0 = std::min(y0, q.Y), y1 = std::max(y1, q.Y);
     const double len = std::max(x1 - x0, y1 - y0) / kClipperUnitsPerMm;
     if (len < 5 * p.nozzle) {
       r.corner_tips++, r.corner_tip_area += a;
       continue;
     }
     r.sliver_area += a;
-    r.problems.push_back("a strip of material narrower than the nozzle (" + fmt_len(a) + " mm², " + fmt_len(len) + " mm long, at x [" +
-                         fmt_len(x0 / kClipperUnitsPerMm) + ", " + fmt_len(x1 / kClipperUnitsPerMm) + "], y [" +
-                         fmt_len(y0 / kClipperUnitsPerMm) + ", " + fmt_len(y1 / kClipperUnitsPerMm) + "])");
+    r.problems.push_back("a strip of material narrower than the nozzle (" + fmt_len(a) + " mm², " + fmt_len(len) +
+                         " mm long, at x [" + fmt_len(x0 / kClipperUnitsPerMm) + ", " +
+                         fmt_len(x1 / kClipperUnitsPerMm) + "], y [" + fmt_len(y0 / kClipperUnitsPerMm) + ", " +
+                         fmt_len(y1 / kClipperUnitsPerMm) + "])");
   }
   return r;
 }

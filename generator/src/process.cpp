@@ -84,7 +84,8 @@ std::string timeout_text(const std::string& tool, double timeout) {
   return tool + " did not finish within " + buf + " s and was stopped (--timeout SECONDS allows longer, 0 no limit)";
 }
 
-Captured capture(const std::vector<std::string>& argv, const std::function<void(const Captured&)>& on_tick, double timeout) {
+Captured capture(const std::vector<std::string>& argv, const std::function<void(const Captured&)>& on_tick,
+                 double timeout) {
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
   const auto t0 = std::chrono::steady_clock::now();
@@ -135,8 +136,7 @@ Captured capture(const std::vector<std::string>& argv, const std::function<void(
   }
   close(fds[0]);
   int st = 0;
-  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-  }
+  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
   c.seconds = elapsed();
   c.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
   if (c.out.size() > kKeepOutput) c.out.erase(0, c.out.size() - kKeepOutput);

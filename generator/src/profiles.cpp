@@ -87,7 +87,8 @@ std::string Profile::summary() const {
 
 std::string profiles_path() {
   if (const char* p = std::getenv("POPUP90_PROFILES"); p && *p) return p;
-  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) return (fs::path(x) / "popup90" / "profiles.json").string();
+  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x)
+    return (fs::path(x) / "popup90" / "profiles.json").string();
   const char* home = std::getenv("HOME");
   if (!home || !*home) throw Error("profiles: neither XDG_CONFIG_HOME nor HOME is set; set POPUP90_PROFILES to a file");
   return (fs::path(home) / ".config" / "popup90" / "profiles.json").string();
@@ -95,7 +96,9 @@ std::string profiles_path() {
 
 void check_profile_name(const std::string& name) {
   if (name.empty() || name.size() > 64) throw Error("a profile name has 1 to 64 characters");
-  if (name == "design") throw Error("\"design\" names the design's own values among the Customizer's parameter sets; choose another profile name");
+  if (name == "design")
+    throw Error(
+        "\"design\" names the design's own values among the Customizer's parameter sets; choose another profile name");
   for (unsigned char c : name)
     if (c < 0x20 || c == 0x7f || c == '"' || c == '\\' || c == '/')
       throw Error("profile name " + quote_text(name, 64) + ": no control characters, quotes or slashes");
@@ -124,13 +127,15 @@ Profile find_profile(const std::string& name, const std::string& path) {
     if (p.name == name) return p;
   std::string known;
   for (const auto& p : all) known += (known.empty() ? "" : ", ") + p.name;
-  throw Error("no profile " + quote_text(name, 64) + " in " + path +
-              (known.empty() ? std::string(" (none saved yet: popup90 profile save NAME --T ..)") : " (saved: " + known + ")"));
+  throw Error(
+      "no profile " + quote_text(name, 64) + " in " + path +
+      (known.empty() ? std::string(" (none saved yet: popup90 profile save NAME --T ..)") : " (saved: " + known + ")"));
 }
 
 Profile save_profile(const Profile& p, const std::string& path) {
   check_profile_name(p.name);
-  if (p.values.empty()) throw Error("profile " + p.name + ": give at least one value (--T, --T_f, --g, --g_f, --nozzle)");
+  if (p.values.empty())
+    throw Error("profile " + p.name + ": give at least one value (--T, --T_f, --g, --g_f, --nozzle)");
   for (const auto& [k, v] : p.values) check_value("profile " + p.name, k, v);
   ensure_directory(folder_of(resolve_links(path)));
   const FolderLock lock(path);  // two saves at once both land
@@ -175,7 +180,8 @@ std::string not_ours(const json& j) {
       if (!n.is_string()) return "its \"popup90-sets\" lists something other than names";
     return "";
   }
-  return j["parameterSets"].contains("design") ? "" : "popup90 did not write it (no \"popup90-sets\", no \"design\" set)";
+  return j["parameterSets"].contains("design") ? ""
+                                               : "popup90 did not write it (no \"popup90-sets\", no \"design\" set)";
 }
 
 json parse_sets(const std::string& path, const std::string& text) {

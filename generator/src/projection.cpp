@@ -36,7 +36,8 @@ std::vector<Ring> project_up(const Mesh& m, double clean) {
     for (int i = 0; i < n; ++i) out_of.emplace(uint32_t(k >> 32), uint32_t(k & 0xffffffffu));
   ClipperLib::Clipper c;
   auto grid = [&](uint32_t v) {
-    return ClipperLib::IntPoint(std::llround(m.vertices[v].x * kClipperUnitsPerMm), std::llround(m.vertices[v].y * kClipperUnitsPerMm));
+    return ClipperLib::IntPoint(std::llround(m.vertices[v].x * kClipperUnitsPerMm),
+                                std::llround(m.vertices[v].y * kClipperUnitsPerMm));
   };
   // Every vertex has as many boundary edges in as out: walking from any edge returns to its start.
   while (!out_of.empty()) {
@@ -66,8 +67,11 @@ std::vector<Ring> project_up(const Mesh& m, double clean) {
   return rings;
 }
 
-std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0, double y1) {
-  auto pt = [](double x, double y) { return ClipperLib::IntPoint(std::llround(x * kClipperUnitsPerMm), std::llround(y * kClipperUnitsPerMm)); };
+std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
+                                                        double y1) {
+  auto pt = [](double x, double y) {
+    return ClipperLib::IntPoint(std::llround(x * kClipperUnitsPerMm), std::llround(y * kClipperUnitsPerMm));
+  };
   ClipperLib::Clipper c;
   for (const Ring& r : rings) {
     ClipperLib::Path p;
@@ -87,8 +91,10 @@ std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>&
   std::sort(iv.begin(), iv.end());
   std::vector<std::pair<double, double>> out;
   for (const auto& i : iv) {
-    if (!out.empty() && i.first <= out.back().second + 1e-9) out.back().second = std::max(out.back().second, i.second);
-    else out.push_back(i);
+    if (!out.empty() && i.first <= out.back().second + 1e-9)
+      out.back().second = std::max(out.back().second, i.second);
+    else
+      out.push_back(i);
   }
   return out;
 }

@@ -61,7 +61,8 @@ Design import_prototype_layout(const std::string& path, const Base& base, double
       const std::string& s = f[k];
       const auto comma = s.find(',');
       if (comma == std::string::npos) throw Error(where + ": \"" + k + "\" must be two numbers \"a,b\"");
-      return std::pair{to_number(s.substr(0, comma), where + ": " + k), to_number(s.substr(comma + 1), where + ": " + k)};
+      return std::pair{to_number(s.substr(0, comma), where + ": " + k),
+                       to_number(s.substr(comma + 1), where + ": " + k)};
     };
     auto integer = [&](const std::string& k) {
       const double v = to_number(f[k], where + ": " + k);
@@ -100,9 +101,11 @@ Design import_prototype_layout(const std::string& path, const Base& base, double
   // Same tree rules as a design file: parents exist, fold base iff parent 0.
   for (const auto& c : d.components) {
     if (c.parent != 0 && !ids.count(c.parent))
-      throw Error(path + ": component " + std::to_string(c.id) + ": parent " + std::to_string(c.parent) + " does not exist");
+      throw Error(path + ": component " + std::to_string(c.id) + ": parent " + std::to_string(c.parent) +
+                  " does not exist");
     if ((c.fold == FoldKind::base) != (c.parent == 0))
-      throw Error(path + ": component " + std::to_string(c.id) + ": depend 2 (base fold) requires parent 0 and vice versa");
+      throw Error(path + ": component " + std::to_string(c.id) +
+                  ": depend 2 (base fold) requires parent 0 and vice versa");
   }
   return d;
 }

@@ -45,10 +45,18 @@ void print_node(std::ostringstream& o, const csg::Node& n, int indent) {
     o << pad << "}\n";
   };
   switch (n.op) {
-    case Op::unite: block("union()"); break;
-    case Op::intersect: block("intersection()"); break;
-    case Op::subtract: block("difference()"); break;
-    case Op::slab: o << pad << slab_call(n.slab) << note << "\n"; break;
+    case Op::unite:
+      block("union()");
+      break;
+    case Op::intersect:
+      block("intersection()");
+      break;
+    case Op::subtract:
+      block("difference()");
+      break;
+    case Op::slab:
+      o << pad << slab_call(n.slab) << note << "\n";
+      break;
     case Op::cut:
       o << pad << "p90_cut(x=" << pair(n.cut.x0, n.cut.x1) << ", y=" << pair(n.cut.y0, n.cut.y1)
         << (n.top != 1 ? ", top=" + num(n.top) : "") << ");" << note << "\n";
@@ -57,8 +65,12 @@ void print_node(std::ostringstream& o, const csg::Node& n, int indent) {
       o << pad << "p90_box(x=" << pair(n.box.x0, n.box.x1) << ", y=" << pair(n.box.y0, n.box.y1)
         << ", z=" << pair(n.box.z0, n.box.z1) << ");" << note << "\n";
       break;
-    case Op::target: o << pad << "target();" << note << "\n"; break;
-    case Op::call: o << pad << n.name << "();" << note << "\n"; break;
+    case Op::target:
+      o << pad << "target();" << note << "\n";
+      break;
+    case Op::call:
+      o << pad << n.name << "();" << note << "\n";
+      break;
     case Op::to_folded:
     case Op::to_flat: {
       const std::string head = n.op == Op::to_folded
@@ -78,11 +90,13 @@ void print_node(std::ostringstream& o, const csg::Node& n, int indent) {
       for (const auto& ring : n.fill) {
         fill += fill.empty() ? "[" : ", ";
         std::string pts;
-        for (const auto& q : ring) pts += (pts.empty() ? "[" : ", ") + std::string("[") + num(q[0]) + ", " + num(q[1]) + "]";
+        for (const auto& q : ring)
+          pts += (pts.empty() ? "[" : ", ") + std::string("[") + num(q[0]) + ", " + num(q[1]) + "]";
         fill += pts + "]";
       }
       const std::string head = "p90_outline_cut(x=" + pair(n.cut.x0, n.cut.x1) + ", y=" + pair(n.cut.y0, n.cut.y1) +
-                               (n.top != 1 ? ", top=" + num(n.top) : "") + (fill.empty() ? "" : ", fill=" + fill + "]") + ")";
+                               (n.top != 1 ? ", top=" + num(n.top) : "") +
+                               (fill.empty() ? "" : ", fill=" + fill + "]") + ")";
       block(head.c_str());
       break;
     }
@@ -149,10 +163,12 @@ bool is_earlier_library(const std::string& text) {
 void check_generated_file(const std::string& path, const std::string& text, bool force) {
   if (force || is_earlier_library(text)) return;
   if (!is_generated_by_popup90(text))
-    throw Error(path + ": exists and was not written by popup90 (or by an older one, without a content hash); "
+    throw Error(path +
+                ": exists and was not written by popup90 (or by an older one, without a content hash); "
                 "not overwriting it (use --force)");
   if (!is_unedited(text))
-    throw Error(path + ": was edited since popup90 wrote it; not overwriting it (use --force, or keep your copy elsewhere)");
+    throw Error(path +
+                ": was edited since popup90 wrote it; not overwriting it (use --force, or keep your copy elsewhere)");
 }
 
 std::string comment_text(const std::string& s) {

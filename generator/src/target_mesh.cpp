@@ -17,8 +17,8 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
-#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
@@ -113,7 +113,8 @@ Soup read_off(const std::string& path, const std::string& where) {
     char* end = nullptr;
     if (!(l >> t)) fail(what + ": fewer than 3 coordinates");
     v = std::strtod(t.c_str(), &end);
-    if (end != t.c_str() + t.size() || !std::isfinite(v)) fail(what + ": " + quote_text(t, 20) + " is not a finite coordinate");
+    if (end != t.c_str() + t.size() || !std::isfinite(v))
+      fail(what + ": " + quote_text(t, 20) + " is not a finite coordinate");
   };
   Soup s;
   s.points.reserve(nv);
@@ -199,7 +200,8 @@ Mesh read_target(const Design& d, TargetInfo* info) {
   auto limit = [&](size_t n) {
     if (n > kMaxTargetTriangles)
       throw Error(where + ": the mesh has " + std::to_string(n) + " faces, more than popup90's limit of " +
-                  std::to_string(kMaxTargetTriangles) + " (about 1 GiB of memory for the exact booleans): simplify it first, "
+                  std::to_string(kMaxTargetTriangles) +
+                  " (about 1 GiB of memory for the exact booleans): simplify it first, "
                   "e.g. with a mesh decimation tool (a pop-up keeps only what its patches reach)");
   };
   SM sm;
@@ -258,17 +260,18 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     if (shells > 1) {
       std::vector<std::size_t> levels;
       auto volume_of = sm.add_property_map<SM::Face_index, std::size_t>("f:popup90_volume", 0).first;
-      PMP::volume_connected_components(
-          sm, volume_of,
-          CGAL::parameters::face_connected_component_map(cc).nesting_levels(std::ref(levels)).do_orientation_tests(false));
+      PMP::volume_connected_components(sm, volume_of,
+                                       CGAL::parameters::face_connected_component_map(cc)
+                                           .nesting_levels(std::ref(levels))
+                                           .do_orientation_tests(false));
       std::vector<std::size_t> inner;
       for (std::size_t i = 0; i < levels.size(); ++i)
         if (levels[i] > 0) inner.push_back(i);
       if (!inner.empty()) {
         PMP::remove_connected_components(sm, inner, cc);
         sm.collect_garbage();
-        inf.repairs.push_back("removed " + std::to_string(inner.size()) + " inner shell" + (inner.size() == 1 ? "" : "s") +
-                              " (internal cavities, or solids inside the model)");
+        inf.repairs.push_back("removed " + std::to_string(inner.size()) + " inner shell" +
+                              (inner.size() == 1 ? "" : "s") + " (internal cavities, or solids inside the model)");
       }
       sm.remove_property_map(volume_of);
       PMP::orient_to_bound_a_volume(sm);  // every remaining shell outward
@@ -315,11 +318,13 @@ Mesh load_target(const Design& d, TargetInfo* info) {
   const std::string where = d.source_path + ": target.file: " + inf.path;
   // The pop-up lives in the base box x [0, U], y [−D, 0], z [0, H] (90° frame).
   const Box3& b = inf.bbox;
-  if (b.max.x < 0 || b.min.x > d.base.width || b.max.y < -d.base.depth || b.min.y > 0 || b.max.z < 0 || b.min.z > d.base.height)
-    throw Error(where + ": placed, the target (x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" + fmt_len(b.min.y) +
-                ", " + fmt_len(b.max.y) + "], z [" + fmt_len(b.min.z) + ", " + fmt_len(b.max.z) +
-                "]) lies entirely outside the base box (x [0, " + fmt_len(d.base.width) + "], y [-" + fmt_len(d.base.depth) +
-                ", 0], z [0, " + fmt_len(d.base.height) + "]): check target.scale, target.up and target.translate");
+  if (b.max.x < 0 || b.min.x > d.base.width || b.max.y < -d.base.depth || b.min.y > 0 || b.max.z < 0 ||
+      b.min.z > d.base.height)
+    throw Error(where + ": placed, the target (x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) + "], y [" +
+                fmt_len(b.min.y) + ", " + fmt_len(b.max.y) + "], z [" + fmt_len(b.min.z) + ", " + fmt_len(b.max.z) +
+                "]) lies entirely outside the base box (x [0, " + fmt_len(d.base.width) + "], y [-" +
+                fmt_len(d.base.depth) + ", 0], z [0, " + fmt_len(d.base.height) +
+                "]): check target.scale, target.up and target.translate");
   return m;
 }
 

@@ -18,11 +18,20 @@ std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -32,15 +41,19 @@ std::string model_xml(const Mesh& m, const std::string& title) {
   std::string o;
   o.reserve(64 * (m.vertices.size() + m.triangles.size()) + 1024);
   o += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-       "<model unit=\"millimeter\" xml:lang=\"en-US\" xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\">\n"
-       " <metadata name=\"Title\">" + xml_escape(title) + "</metadata>\n"
+       "<model unit=\"millimeter\" xml:lang=\"en-US\" "
+       "xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\">\n"
+       " <metadata name=\"Title\">" +
+       xml_escape(title) +
+       "</metadata>\n"
        " <metadata name=\"Application\">popup90</metadata>\n"
-       " <resources>\n  <object id=\"1\" type=\"model\" name=\"" + xml_escape(title) + "\">\n   <mesh>\n    <vertices>\n";
+       " <resources>\n  <object id=\"1\" type=\"model\" name=\"" +
+       xml_escape(title) + "\">\n   <mesh>\n    <vertices>\n";
   char b[160];
   // Float precision, as the STL beside it stores them.
   for (const auto& v : m.vertices) {
-    std::snprintf(b, sizeof b, "     <vertex x=\"%.9g\" y=\"%.9g\" z=\"%.9g\"/>\n", static_cast<float>(v.x), static_cast<float>(v.y),
-                  static_cast<float>(v.z));
+    std::snprintf(b, sizeof b, "     <vertex x=\"%.9g\" y=\"%.9g\" z=\"%.9g\"/>\n", static_cast<float>(v.x),
+                  static_cast<float>(v.y), static_cast<float>(v.z));
     o += b;
   }
   o += "    </vertices>\n    <triangles>\n";
@@ -48,7 +61,8 @@ std::string model_xml(const Mesh& m, const std::string& title) {
     std::snprintf(b, sizeof b, "     <triangle v1=\"%u\" v2=\"%u\" v3=\"%u\"/>\n", t[0], t[1], t[2]);
     o += b;
   }
-  o += "    </triangles>\n   </mesh>\n  </object>\n </resources>\n <build>\n  <item objectid=\"1\"/>\n </build>\n</model>\n";
+  o += "    </triangles>\n   </mesh>\n  </object>\n </resources>\n <build>\n  <item objectid=\"1\"/>\n "
+       "</build>\n</model>\n";
   return o;
 }
 

@@ -19,7 +19,6 @@
 
 namespace popup90::test {
 
-
 struct Cmd {
   int rc;
   std::string out;
@@ -41,7 +40,9 @@ inline std::filesystem::path generate_into(const std::string& folder, const std:
   return out;
 }
 
-inline std::string example(const std::string& name) { return std::string(POPUP90_SOURCE_DIR) + "/examples/" + name + "/" + name + ".popup.json"; }
+inline std::string example(const std::string& name) {
+  return std::string(POPUP90_SOURCE_DIR) + "/examples/" + name + "/" + name + ".popup.json";
+}
 
 // Runs openscad on a generated file the way a maker would, with -D definitions.
 inline Mesh openscad_render(const std::string& scad, const std::string& stl, const std::vector<std::string>& defs) {
@@ -77,7 +78,8 @@ inline void check_thickness_field(const Mesh& m, const Prepared& prep, const Pri
       const double e = expected_thickness(prep.program, p, x, y);
       bool smooth = true;
       for (double dx : {-0.06, 0.06})
-        for (double dy : {-0.06, 0.06}) smooth &= std::abs(expected_thickness(prep.program, p, x + dx, y + dy) - e) < 1e-12;
+        for (double dy : {-0.06, 0.06})
+          smooth &= std::abs(expected_thickness(prep.program, p, x + dx, y + dy) - e) < 1e-12;
       if (!smooth) continue;
       double top;
       const double got = measured_thickness(m, x, y, &top);

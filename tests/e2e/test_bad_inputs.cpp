@@ -34,7 +34,8 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return files;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    files[fs::relative(e.path(), dir).string()] = e.is_regular_file() ? read_text_file(e.path().string()) : "<not a file>";
+    files[fs::relative(e.path(), dir).string()] =
+        e.is_regular_file() ? read_text_file(e.path().string()) : "<not a file>";
   return files;
 }
 
@@ -48,7 +49,8 @@ TEST_CASE("bad inputs: every case of tests/bad gets its exit code and message, a
   // The open elephant comes from Debian's libcgal-demo (not committed).
   const Cmd tar = run("tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -C " + work.string() +
                       " --strip-components=2 data/meshes/elephant-with-holes.off");
-  REQUIRE_MESSAGE(tar.rc == 0, "libcgal-demo's data.tar.gz is missing: scripts/setup.sh installs libcgal-demo\n" << tar.out);
+  REQUIRE_MESSAGE(tar.rc == 0, "libcgal-demo's data.tar.gz is missing: scripts/setup.sh installs libcgal-demo\n"
+                                   << tar.out);
   const auto cases = nlohmann::json::parse(read_text_file((src / "cases.json").string()));
   CHECK(cases.size() >= 100);
   const fs::path cwd = fs::current_path();
@@ -65,8 +67,9 @@ TEST_CASE("bad inputs: every case of tests/bad gets its exit code and message, a
     const auto before = snapshot(out);
     const int seconds = c.value("seconds", 120);
     const auto t0 = std::chrono::steady_clock::now();
-    const Cmd r = run("timeout -s KILL " + std::to_string(seconds) + " " + substitute(c.value("prefix", std::string()), out) + " " +
-                      std::string(POPUP90_BIN) + " " + substitute(c["run"], out));
+    const Cmd r =
+        run("timeout -s KILL " + std::to_string(seconds) + " " + substitute(c.value("prefix", std::string()), out) +
+            " " + std::string(POPUP90_BIN) + " " + substitute(c["run"], out));
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     INFO(r.out.substr(0, 4000));
     CHECK_MESSAGE(took < seconds, "stopped after " << seconds << " s: it hung");
@@ -88,7 +91,8 @@ TEST_CASE("bad inputs: every case of tests/bad gets its exit code and message, a
       CHECK_MESSAGE(f.find(".popup90-") == std::string::npos, "temporary file left behind: " << f);
     }
     for (const auto& e : fs::directory_iterator(work))
-      CHECK_MESSAGE(e.path().filename().string().find(".popup90-") == std::string::npos, "temporary file left: " << e.path());
+      CHECK_MESSAGE(e.path().filename().string().find(".popup90-") == std::string::npos,
+                    "temporary file left: " << e.path());
     if (c.contains("after")) {
       const Cmd a = run("(" + substitute(c["after"], out) + ")");
       CHECK_MESSAGE(a.rc == 0, "after: " << c["after"].get<std::string>() << "\n" << a.out);

@@ -147,7 +147,9 @@ TEST_CASE("design loop: watch regenerates on each change; refused edits leave th
   const MeshReport r = analyze(m);
   CHECK(r.closed_manifold());
   CHECK(r.components == 1);
-  REQUIRE(run(bin + " render " + (dir / "valid.popup.json").string() + " --engine native -q -o " + (dir / "valid.stl").string()).rc == 0);
+  REQUIRE(run(bin + " render " + (dir / "valid.popup.json").string() + " --engine native -q -o " +
+              (dir / "valid.stl").string())
+              .rc == 0);
   const MeshReport n = analyze(read_stl((dir / "valid.stl").string()));
   CHECK(r.volume == doctest::Approx(n.volume).epsilon(1e-6));
   CHECK(r.bbox.max.y == doctest::Approx(n.bbox.max.y).epsilon(1e-6));

@@ -6,9 +6,9 @@
 #include <set>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "checks.hpp"
 
@@ -86,8 +86,8 @@ TEST_CASE("files: two edits of one design at once both land, with different ids"
   // Profiles likewise: two saves at once keep both.
   for (int round = 0; round < 10; ++round) {
     fs::remove("p.json");
-    REQUIRE(run("(POPUP90_PROFILES=p.json " + bin + " profile save a" + std::to_string(round) + " --T 2.4 & POPUP90_PROFILES=p.json " +
-                bin + " profile save b --g_f 0.3 & wait)")
+    REQUIRE(run("(POPUP90_PROFILES=p.json " + bin + " profile save a" + std::to_string(round) +
+                " --T 2.4 & POPUP90_PROFILES=p.json " + bin + " profile save b --g_f 0.3 & wait)")
                 .rc == 0);
     const auto j = nlohmann::json::parse(read_text_file("p.json"));
     CHECK(j["profiles"].size() == 2);
@@ -100,8 +100,8 @@ TEST_CASE("files: renders into one folder at once all succeed and leave one whol
   auto three = [](const std::string& engine, const std::string& stl) {
     std::string cmd;
     for (const char* t : {"2", "3", "2.5"})
-      cmd += "(" + bin + " render " + example("single") + " -q " + engine + " -D T=" + t + " -o together/" + stl + " > " + t +
-             ".out 2>&1; echo $? > " + t + ".rc) & ";
+      cmd += "(" + bin + " render " + example("single") + " -q " + engine + " -D T=" + t + " -o together/" + stl +
+             " > " + t + ".out 2>&1; echo $? > " + t + ".rc) & ";
     run(cmd + "wait");
     for (const char* t : {"2", "3", "2.5"}) {
       INFO(read_text_file(std::string(t) + ".out"));
@@ -169,7 +169,8 @@ TEST_CASE("files: outputs are the same bytes into a fresh folder and over an ear
     CAPTURE(ex);
     fs::remove_all("fresh"), fs::remove_all("again");
     REQUIRE(run(bin + " render " + example(ex) + " -q -o fresh/" + ex + ".stl").rc == 0);
-    REQUIRE(run(bin + " render " + example(ex) + " -q -D T=3 -o again/" + ex + ".stl").rc == 0);  // an earlier, other set
+    REQUIRE(run(bin + " render " + example(ex) + " -q -D T=3 -o again/" + ex + ".stl").rc ==
+            0);  // an earlier, other set
     REQUIRE(run(bin + " render " + example(ex) + " -q -o again/" + ex + ".stl").rc == 0);
     for (const std::string ext : {".stl", ".svg", ".3mf", ".report.json", ".report.md", ".scad", ".json"}) {
       CAPTURE(ext);

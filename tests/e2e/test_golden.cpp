@@ -43,9 +43,10 @@ TEST_CASE("golden: every example renders to its recorded figures and .scad text"
     const auto want = nlohmann::json::parse(read_text_file((golden / (ex + ".json")).string()));
     CHECK(got["volume"].get<double>() == doctest::Approx(want["volume"].get<double>()).epsilon(1e-6));
     CHECK(got["triangles"] == want["triangles"]);
-    for (size_t i = 0; i < 6; ++i) CHECK(got["bbox"][i].get<double>() == doctest::Approx(want["bbox"][i].get<double>()).epsilon(1e-9));
-    CHECK_MESSAGE(scad == read_text_file((golden / (ex + ".scad")).string()), "the .scad of " << ex << " changed: diff "
-                                                                                              << (out / (ex + ".scad")).string() << " "
-                                                                                              << (golden / (ex + ".scad")).string());
+    for (size_t i = 0; i < 6; ++i)
+      CHECK(got["bbox"][i].get<double>() == doctest::Approx(want["bbox"][i].get<double>()).epsilon(1e-9));
+    CHECK_MESSAGE(scad == read_text_file((golden / (ex + ".scad")).string()),
+                  "the .scad of " << ex << " changed: diff " << (out / (ex + ".scad")).string() << " "
+                                  << (golden / (ex + ".scad")).string());
   }
 }

@@ -18,8 +18,20 @@ std::string design_500() {
   d["print"] = {{"bed", {2600, 200, 250}}};
   auto& cs = d["components"];
   for (int i = 0; i < 250; ++i) {
-    cs.push_back({{"id", 2 * i + 1}, {"parent", 0}, {"fold", "base"}, {"x", 5 + 10 * i}, {"width", 6}, {"height", 20}, {"depth", 15}});
-    cs.push_back({{"id", 2 * i + 2}, {"parent", 2 * i + 1}, {"fold", "vertical"}, {"x", 1}, {"width", 4}, {"height", 6}, {"depth", 4}});
+    cs.push_back({{"id", 2 * i + 1},
+                  {"parent", 0},
+                  {"fold", "base"},
+                  {"x", 5 + 10 * i},
+                  {"width", 6},
+                  {"height", 20},
+                  {"depth", 15}});
+    cs.push_back({{"id", 2 * i + 2},
+                  {"parent", 2 * i + 1},
+                  {"fold", "vertical"},
+                  {"x", 1},
+                  {"width", 4},
+                  {"height", 6},
+                  {"depth", 4}});
   }
   return d.dump(1);
 }
@@ -48,13 +60,24 @@ TEST_CASE("limits: a target of a million triangles is refused with its count and
   stl.append(reinterpret_cast<const char*>(&n), 4);
   std::string tri(50, '\0');
   for (uint32_t i = 0; i < n; ++i) {
-    const float v[12] = {0, 0, 0, float(i % 1000) * 0.1f, float(i / 1000) * 0.1f, 1, float(i % 1000) * 0.1f + 0.05f,
-                         float(i / 1000) * 0.1f, 1, float(i % 1000) * 0.1f, float(i / 1000) * 0.1f + 0.05f, 1};
+    const float v[12] = {0,
+                         0,
+                         0,
+                         float(i % 1000) * 0.1f,
+                         float(i / 1000) * 0.1f,
+                         1,
+                         float(i % 1000) * 0.1f + 0.05f,
+                         float(i / 1000) * 0.1f,
+                         1,
+                         float(i % 1000) * 0.1f,
+                         float(i / 1000) * 0.1f + 0.05f,
+                         1};
     std::memcpy(tri.data(), v, 48);
     stl += tri;
   }
   write_file_atomic("million.stl", stl);
-  write_file_atomic("million.popup.json", R"({"format": "popup90/1", "name": "million", "base": {"width": 100, "height": 70, "depth": 50},
+  write_file_atomic("million.popup.json",
+                    R"({"format": "popup90/1", "name": "million", "base": {"width": 100, "height": 70, "depth": 50},
     "target": {"file": "million.stl"}, "components": []})");
   fs::remove_all("million_out");
   const Cmd r = run(std::string(POPUP90_BIN) + " generate million.popup.json -o million_out");

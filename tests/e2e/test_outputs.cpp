@@ -19,7 +19,8 @@ struct Rendered {
 Rendered render_example(const std::string& ex, const std::string& extra) {
   const fs::path dir = fs::absolute("outputs_" + ex);
   fs::remove_all(dir);
-  const Cmd c = run(std::string(POPUP90_BIN) + " render " + example(ex) + " --engine native -q -o " + (dir / (ex + ".stl")).string() + " " + extra);
+  const Cmd c = run(std::string(POPUP90_BIN) + " render " + example(ex) + " --engine native -q -o " +
+                    (dir / (ex + ".stl")).string() + " " + extra);
   return {dir, c};
 }
 
@@ -90,7 +91,8 @@ TEST_CASE("outputs: the report of a target design: Table 1, coverage, trimmed pa
   REQUIRE(r.cmd.rc == 0);
   const auto rep = nlohmann::json::parse(read_text_file((r.dir / "bunny.report.json").string()));
   const auto& t1 = rep["table1"];
-  CHECK(t1["ratio"].get<double>() == doctest::Approx(t1["target_height_mm"].get<double>() / t1["print_height_mm"].get<double>()));
+  CHECK(t1["ratio"].get<double>() ==
+        doctest::Approx(t1["target_height_mm"].get<double>() / t1["print_height_mm"].get<double>()));
   const Mesh stl = read_stl((r.dir / "bunny.stl").string());
   CHECK(t1["print_height_mm"].get<double>() == doctest::Approx(analyze(stl).bbox.max.z));
   const auto& cov = rep["coverage"];
@@ -102,7 +104,8 @@ TEST_CASE("outputs: the report of a target design: Table 1, coverage, trimmed pa
   CHECK(in_base + cov["target_outside_base_mm3"].get<double>() == doctest::Approx(total).epsilon(0.02));
   int trimmed = 0, fallback = 0;
   for (const auto& pa : rep["patches"]) trimmed += pa["shape"] == "trimmed", fallback += pa["shape"] == "fallback";
-  CHECK(r.cmd.out.find(std::to_string(trimmed) + " trimmed, " + std::to_string(fallback) + " kept their rectangle") != std::string::npos);
+  CHECK(r.cmd.out.find(std::to_string(trimmed) + " trimmed, " + std::to_string(fallback) + " kept their rectangle") !=
+        std::string::npos);
   CHECK(fs::exists(r.dir / "bunny.3mf"));
   CHECK(rep.find("slicer") == rep.end());
 }
@@ -119,8 +122,8 @@ TEST_CASE("outputs: PNG previews (folded with the target ghosted, 135 degrees, f
     CHECK(png.compare(1, 3, "PNG") == 0);
     // IHDR: width and height, big-endian, at bytes 16..23.
     auto be32 = [&](size_t at) {
-      return (uint32_t(uint8_t(png[at])) << 24) | (uint32_t(uint8_t(png[at + 1])) << 16) | (uint32_t(uint8_t(png[at + 2])) << 8) |
-             uint32_t(uint8_t(png[at + 3]));
+      return (uint32_t(uint8_t(png[at])) << 24) | (uint32_t(uint8_t(png[at + 1])) << 16) |
+             (uint32_t(uint8_t(png[at + 2])) << 8) | uint32_t(uint8_t(png[at + 3]));
     };
     CHECK(be32(16) == 1200);
     CHECK(be32(20) == 900);

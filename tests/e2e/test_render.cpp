@@ -149,8 +149,10 @@ TEST_CASE("an edited .scad is not overwritten without --force; a violating desig
   CHECK(run(gen + " --force").rc == 0);
 
   const fs::path bad = out / "bad.popup.json";
-  { std::ofstream(bad) << R"({"format": "popup90/1", "base": {"width": 80, "height": 50, "depth": 40}, "components": [
-      {"id": 7, "parent": 0, "fold": "base", "x": 20, "width": 40, "height": 1.5, "depth": 20}]})"; }
+  {
+    std::ofstream(bad) << R"({"format": "popup90/1", "base": {"width": 80, "height": 50, "depth": 40}, "components": [
+      {"id": 7, "parent": 0, "fold": "base", "x": 20, "width": 40, "height": 1.5, "depth": 20}]})";
+  }
   const Cmd chk = run(std::string(POPUP90_BIN) + " check " + bad.string());
   CHECK(chk.rc == 1);
   CHECK(chk.out.find("component 7: minimum height: height 1.5 < T = 2.0") != std::string::npos);

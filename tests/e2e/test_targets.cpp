@@ -40,8 +40,8 @@ void check_print(const std::string& name, const Mesh& m) {
   int trimmed = 0, fallback = 0;
   for (const auto& n : prep.program.notes) fallback += n.find("keeps its rectangle") != std::string::npos;
   for (const auto& m : prep.program.modules) trimmed += m.name.rfind("trimmed_", 0) == 0;
-  MESSAGE(name << ": " << prep.design.components.size() * 2 << " patches, " << trimmed << " trimmed, "
-               << fallback << " fallen back; volume " << r.volume << " mm3");
+  MESSAGE(name << ": " << prep.design.components.size() * 2 << " patches, " << trimmed << " trimmed, " << fallback
+               << " fallen back; volume " << r.volume << " mm3");
 }
 
 }  // namespace
@@ -92,10 +92,11 @@ TEST_CASE("the generated .scad keeps the CSG readable: target(), named trimming 
   CHECK(fs::exists(out / "bunny.target.stl"));
   CHECK(fs::exists(out / "popup90.scad"));
   const std::string scad = read_text_file((out / "bunny.scad").string());
-  for (const char* s : {"module target() import(\"bunny.target.stl\"", "module trimmed_1_vertical()", "module sweep_1_vertical()",
-                        "module patch_1_vertical()", "p90_outline_cut(x=[", " - $g", "hinge=[$g_f, $g_f / 2]",
-                        "block of component", "fallback to the rectangle", "island: not connected to the concave hinge",
-                        "T = 2; // [", "theta = 90; // [90:1:180]", "part = \"print\"; // [print, folded, animation]"})
+  for (const char* s :
+       {"module target() import(\"bunny.target.stl\"", "module trimmed_1_vertical()", "module sweep_1_vertical()",
+        "module patch_1_vertical()", "p90_outline_cut(x=[", " - $g", "hinge=[$g_f, $g_f / 2]", "block of component",
+        "fallback to the rectangle", "island: not connected to the concave hinge", "T = 2; // [",
+        "theta = 90; // [90:1:180]", "part = \"print\"; // [print, folded, animation]"})
     CHECK_MESSAGE(scad.find(s) != std::string::npos, "missing: " << std::string(s));
   // Lengths that depend on the parameters are expressions: no patch call bakes T, T_f or g_f.
   CHECK(scad.find("z=[-0.2") == std::string::npos);

@@ -29,8 +29,10 @@ std::vector<Run> thickness_runs(const Mesh& m, double at, double from, double to
   for (double s = from + step / 2; s < to; s += step) {
     double top = 0;
     const double t = along_x ? measured_thickness(m, s, at, &top) : measured_thickness(m, at, s, &top);
-    if (!runs.empty() && std::abs(runs.back().thickness - t) < 1e-3 && std::abs(runs.back().top - top) < 1e-3) runs.back().s1 = s;
-    else runs.push_back({s, s, t, top});
+    if (!runs.empty() && std::abs(runs.back().thickness - t) < 1e-3 && std::abs(runs.back().top - top) < 1e-3)
+      runs.back().s1 = s;
+    else
+      runs.push_back({s, s, t, top});
   }
   return runs;
 }
@@ -46,8 +48,8 @@ void check_concave_piece(const Mesh& piece, double T, double T_f, double g_f) {
   REQUIRE(runs.size() == 3);
   CHECK(runs[0].thickness == doctest::Approx(T).epsilon(1e-4));
   CHECK(runs[2].thickness == doctest::Approx(T).epsilon(1e-4));
-  CHECK(runs[1].thickness == doctest::Approx(T_f).epsilon(1e-3));  // the hinge web ...
-  CHECK(runs[1].top == doctest::Approx(T).epsilon(1e-4));          // ... on the top face
+  CHECK(runs[1].thickness == doctest::Approx(T_f).epsilon(1e-3));        // the hinge web ...
+  CHECK(runs[1].top == doctest::Approx(T).epsilon(1e-4));                // ... on the top face
   CHECK(runs[1].s1 - runs[1].s0 == doctest::Approx(g_f).epsilon(0.03));  // within the 5 µm probe step
   CHECK(runs[0].s1 - runs[0].s0 == doctest::Approx(14).epsilon(1e-3));
 }
@@ -100,7 +102,8 @@ TEST_CASE("tune: the calibration plate is one labelled solid per piece, each hin
     CHECK(measured_thickness(convex, x, fold, &top) == doctest::Approx(0.25).epsilon(1e-3));
     CHECK(top == doctest::Approx(2).epsilon(1e-4));
     for (double d : {0.4, 1.0, 1.5})  // beyond the gap the body thickens at 45 degrees, up to T
-      for (double side : {-1.0, 1.0}) CHECK(measured_thickness(convex, x, fold + side * d, &top) == doctest::Approx(d).epsilon(1e-3));
+      for (double side : {-1.0, 1.0})
+        CHECK(measured_thickness(convex, x, fold + side * d, &top) == doctest::Approx(d).epsilon(1e-3));
     CHECK(measured_thickness(convex, x, fold + 3, &top) == doctest::Approx(2).epsilon(1e-4));
   }
   {  // the g-gap piece: a flap free by g on three sides, hinged on the fourth
@@ -162,8 +165,8 @@ TEST_CASE("tune: a calibration plate that cannot be printed is refused, nothing 
       {"--profile nope", "no profile \"nope\""},
   };
   for (const auto& b : bad) {
-    const Cmd c = run("POPUP90_PROFILES=" + (dir.parent_path() / "no_profiles.json").string() + " " + bin + " calibrate -o " +
-                      dir.string() + " " + b.args);
+    const Cmd c = run("POPUP90_PROFILES=" + (dir.parent_path() / "no_profiles.json").string() + " " + bin +
+                      " calibrate -o " + dir.string() + " " + b.args);
     INFO(b.args << ": " << c.out);
     CHECK(c.rc == 2);
     CHECK(c.out.find(b.message) != std::string::npos);
@@ -220,7 +223,8 @@ TEST_CASE("tune: a profile round-trips and changes the generated parameters and 
   CHECK(j["parameterSets"]["stiff"]["T"] == "3");
   // openscad -p/-P applies a set exactly as -D does, and it changes the solid.
   const std::string s = (plain / "single.scad").string();
-  std::vector<std::string> args{"-o", fs::absolute("by_set.stl").string(), "-p", sets.string(), "-P", "eTPU-95A@0.4mm", s};
+  std::vector<std::string> args{"-o", fs::absolute("by_set.stl").string(), "-p", sets.string(), "-P", "eTPU-95A@0.4mm",
+                                s};
   const OpenscadRun r = run_openscad(find_openscad(""), args, false);
   INFO(r.log);
   REQUIRE(r.exit_code == 0);
@@ -258,8 +262,8 @@ TEST_CASE("tune: a profile round-trips and changes the generated parameters and 
   CHECK(c.rc == 2);
   CHECK(c.out.find(profiles.string() + ": profiles.x.T: expected a number (mm)") != std::string::npos);
   write_file_atomic(sets.string(), "not json");
-  c = run("POPUP90_PROFILES=" + (profiles.parent_path() / "none.json").string() + " " + bin + " generate " + example("single") +
-          " -o " + plain.string());
+  c = run("POPUP90_PROFILES=" + (profiles.parent_path() / "none.json").string() + " " + bin + " generate " +
+          example("single") + " -o " + plain.string());
   CHECK(c.rc == 2);
   CHECK(c.out.find("single.json: exists and is not popup90's parameter sets file") != std::string::npos);
   CHECK(read_text_file(sets.string()) == "not json");

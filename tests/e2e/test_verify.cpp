@@ -42,7 +42,8 @@ TEST_CASE("verify: printability measures the hinge webs and catches a strip thin
   // Two siblings 1.2 mm apart: their cut-outs (each widened by g = 0.5) leave 0.2 mm of base between
   // them, less than the 0.4 mm nozzle. check refuses it; verify --allow-invalid measures the print.
   const std::string design = "thin_strip.popup.json";
-  write_file_atomic(design, R"({"format": "popup90/1", "name": "thin_strip", "base": {"width": 60, "height": 40, "depth": 30},
+  write_file_atomic(design,
+                    R"({"format": "popup90/1", "name": "thin_strip", "base": {"width": 60, "height": 40, "depth": 30},
     "components": [{"id": 1, "parent": 0, "fold": "base", "x": 10, "width": 20, "height": 20, "depth": 15},
                    {"id": 2, "parent": 0, "fold": "base", "x": 31.2, "width": 20, "height": 20, "depth": 15}]})");
   CHECK(run(std::string(POPUP90_BIN) + " check " + design).rc == 1);
@@ -92,7 +93,8 @@ TEST_CASE("verify: the fold check does not depend on what the native engine eval
   const std::string design = example("bunny");
   const fs::path stl = fs::absolute("b.stl");
   const Cmd v = run(std::string(POPUP90_BIN) + " verify -D g_f=0.3 " + design);
-  const Cmd r = run(std::string(POPUP90_BIN) + " render -q --verify --force -D g_f=0.3 -o " + stl.string() + " " + design);
+  const Cmd r =
+      run(std::string(POPUP90_BIN) + " render -q --verify --force -D g_f=0.3 -o " + stl.string() + " " + design);
   INFO(v.out << "\n---\n" << r.out);
   for (const Cmd* c : {&v, &r}) {
     CHECK(c->out.find(" cross at ") == std::string::npos);
@@ -121,7 +123,8 @@ TEST_CASE("verify: a body forced into a neighbour is caught") {
   // has no cut-out) and through the wall (y = 0) at 90°.
   const ComponentGeometry& c = p.kin.component(1);
   std::vector<PatchBody> bodies;
-  for (size_t i = 0; i < p.program.patches.size(); ++i) bodies.push_back({p.program.patches[i].ref, p.engine->eval_patch(i).mesh()});
+  for (size_t i = 0; i < p.program.patches.size(); ++i)
+    bodies.push_back({p.program.patches[i].ref, p.engine->eval_patch(i).mesh()});
   const PatchRef v{1, PatchKind::vertical};
   const double y0 = c.vfold.origin.y, zmid = c.vfold.origin.z + c.a / 2;
   for (auto& b : bodies) {
@@ -136,7 +139,8 @@ TEST_CASE("verify: a body forced into a neighbour is caught") {
   bool wall = false;
   for (const auto& f : bad.interferences) {
     INFO(f.a << " / " << f.b << " at " << f.theta);
-    if ((f.a == "the base wall" || f.b == "the base wall") && (f.a.find("component 1") != std::string::npos || f.b.find("component 1") != std::string::npos)) {
+    if ((f.a == "the base wall" || f.b == "the base wall") &&
+        (f.a.find("component 1") != std::string::npos || f.b.find("component 1") != std::string::npos)) {
       wall = true;
       // The block starts at the patch's back and reaches 5 mm behind the wall: it crosses before 90°.
       CHECK(f.theta > 90.0);

@@ -10,11 +10,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
-    const popup90::Design d = popup90::parse_design(std::string(reinterpret_cast<const char*>(data), size), "fuzz.popup.json");
+    const popup90::Design d =
+        popup90::parse_design(std::string(reinterpret_cast<const char*>(data), size), "fuzz.popup.json");
     if (d.components.size() > 64) return 0;  // the checks are quadratic; large designs are the limits test's business
     const popup90::Kinematics k(d);
     popup90::check_constraints(d, k);
-  } catch (const popup90::Error&) {
-  }
+  } catch (const popup90::Error&) {}
   return 0;
 }

@@ -8,7 +8,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     std::vector<std::string> warnings;
     popup90::import_prototype_layout(path, {100, 73.5, 44.75}, 10, &warnings);
-  } catch (const popup90::Error&) {
-  }
+  } catch (const popup90::Error&) {}
   return 0;
 }

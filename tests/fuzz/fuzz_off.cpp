@@ -15,7 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   d.target = t;
   try {
     popup90::load_target(d);
-  } catch (const popup90::Error&) {
-  }
+  } catch (const popup90::Error&) {}
   return 0;
 }

@@ -11,11 +11,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     popup90::load_profiles(popup90::fuzz::write_temp(data, size, ".json"));
-  } catch (const popup90::Error&) {
-  }
+  } catch (const popup90::Error&) {}
   try {
     popup90::parameter_sets_text(text, "fuzz.json", {{"design", {{"T", 2.0}}}}, {"T"}, false);
-  } catch (const popup90::Error&) {
-  }
+  } catch (const popup90::Error&) {}
   return 0;
 }

@@ -9,7 +9,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const popup90::Mesh m = popup90::read_stl(path);
     popup90::analyze(m);
     popup90::analyze(popup90::as_stored(m));
-  } catch (const popup90::Error&) {
-  }
+  } catch (const popup90::Error&) {}
   return 0;
 }

@@ -38,12 +38,78 @@ struct Row {
 };
 const Row kTable[] = {
     {1, 10.000, 39.492, 58.154, 14.559, {10, 0, 14.559}, {10, 58.154, 0}, 58.154, 14.559, -58.154, -43.596, 14.559},
-    {3, 40.309, 47.017, 39.052, 21.451, {40.309, 0, 21.451}, {40.309, 39.052, 0}, 39.052, 21.451, -39.052, -17.600, 21.451},
-    {4, 47.663, 64.786, 37.081, 24.000, {47.663, 0, 24.000}, {47.663, 37.081, 0}, 37.081, 24.000, -37.081, -13.081, 24.000},
-    {6, 65.415, 88.701, 37.461, 14.187, {65.415, 0, 14.187}, {65.415, 37.461, 0}, 37.461, 14.187, -37.461, -23.274, 14.187},
-    {2, 31.258, 50.775, 3.937, 8.306, {31.258, 58.154, 8.306}, {31.258, 62.091, 0}, 62.091, 8.306, -62.091, -53.785, -49.848},
-    {5, 52.043, 64.786, 30.871, 3.873, {52.043, 0, 27.873}, {52.043, 30.871, 24.000}, 30.871, 27.873, -6.871, -2.998, 27.873},
-    {7, 65.409, 69.755, 35.349, 9.401, {65.409, 0, 23.588}, {65.409, 35.349, 14.187}, 35.349, 23.588, -21.162, -11.761, 23.588},
+    {3,
+     40.309,
+     47.017,
+     39.052,
+     21.451,
+     {40.309, 0, 21.451},
+     {40.309, 39.052, 0},
+     39.052,
+     21.451,
+     -39.052,
+     -17.600,
+     21.451},
+    {4,
+     47.663,
+     64.786,
+     37.081,
+     24.000,
+     {47.663, 0, 24.000},
+     {47.663, 37.081, 0},
+     37.081,
+     24.000,
+     -37.081,
+     -13.081,
+     24.000},
+    {6,
+     65.415,
+     88.701,
+     37.461,
+     14.187,
+     {65.415, 0, 14.187},
+     {65.415, 37.461, 0},
+     37.461,
+     14.187,
+     -37.461,
+     -23.274,
+     14.187},
+    {2,
+     31.258,
+     50.775,
+     3.937,
+     8.306,
+     {31.258, 58.154, 8.306},
+     {31.258, 62.091, 0},
+     62.091,
+     8.306,
+     -62.091,
+     -53.785,
+     -49.848},
+    {5,
+     52.043,
+     64.786,
+     30.871,
+     3.873,
+     {52.043, 0, 27.873},
+     {52.043, 30.871, 24.000},
+     30.871,
+     27.873,
+     -6.871,
+     -2.998,
+     27.873},
+    {7,
+     65.409,
+     69.755,
+     35.349,
+     9.401,
+     {65.409, 0, 23.588},
+     {65.409, 35.349, 14.187},
+     35.349,
+     23.588,
+     -21.162,
+     -11.761,
+     23.588},
 };
 
 // SPEC §1: (x, y, z)_proto -> (x, -z, y).
@@ -123,7 +189,8 @@ TEST_CASE("the imported bunny layout renders as a planar pop-up: one closed mani
   namespace fs = std::filesystem;
   const std::string design = import_bunny("reference_out", "");
   const fs::path out = fs::path(design).parent_path();
-  const test::Cmd ren = test::run(std::string(POPUP90_BIN) + " render " + design + " -o " + (out / "bunny.stl").string());
+  const test::Cmd ren =
+      test::run(std::string(POPUP90_BIN) + " render " + design + " -o " + (out / "bunny.stl").string());
   INFO(ren.out);
   REQUIRE(ren.rc == 0);
   const Prepared prep = prepare(design);
@@ -140,11 +207,13 @@ TEST_CASE("the imported bunny layout renders as a planar pop-up: one closed mani
 
 TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.stl, one manifold, engines agree") {
   namespace fs = std::filesystem;
-  const std::string design = import_bunny("reference_bunny", "--up y --target " + shared_dir() + "/data/reference/bunny.stl");
+  const std::string design =
+      import_bunny("reference_bunny", "--up y --target " + shared_dir() + "/data/reference/bunny.stl");
   const fs::path out = fs::path(design).parent_path();
   auto render = [&](const std::string& engine) {
     const std::string stl = (out / engine / "bunny.stl").string();
-    const test::Cmd r = test::run(std::string(POPUP90_BIN) + " render " + design + " --engine " + engine + " -o " + stl);
+    const test::Cmd r =
+        test::run(std::string(POPUP90_BIN) + " render " + design + " --engine " + engine + " -o " + stl);
     INFO(r.out);
     REQUIRE(r.rc == 0);
     MESSAGE(r.out.substr(r.out.rfind("wrote")));
@@ -162,10 +231,11 @@ TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.
     for (unsigned char c : scad) h = (h ^ c) * 1099511628211ull;
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(h));
-    const nlohmann::json got = {{"volume", r.volume},
-                                {"triangles", r.triangles},
-                                {"bbox", {r.bbox.min.x, r.bbox.min.y, r.bbox.min.z, r.bbox.max.x, r.bbox.max.y, r.bbox.max.z}},
-                                {"scad_fnv1a", hash}};
+    const nlohmann::json got = {
+        {"volume", r.volume},
+        {"triangles", r.triangles},
+        {"bbox", {r.bbox.min.x, r.bbox.min.y, r.bbox.min.z, r.bbox.max.x, r.bbox.max.y, r.bbox.max.z}},
+        {"scad_fnv1a", hash}};
     const std::string golden = std::string(POPUP90_SOURCE_DIR) + "/tests/golden/prototype_bunny.json";
     if (std::getenv("POPUP90_RECORD_GOLDEN")) {
       write_file_atomic(golden, got.dump(1) + "\n");
@@ -189,7 +259,8 @@ TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.
   }
   const VoxelCompare v = voxel_compare(ours, proto, 0.25);
   MESSAGE("voxel IoU with the prototype at 0.25 mm: " << v.iou << " (ours " << v.a << ", prototype " << v.b << ", both "
-                                                      << v.both << " voxels); volumes " << r.volume << " vs " << rp.volume);
+                                                      << v.both << " voxels); volumes " << r.volume << " vs "
+                                                      << rp.volume);
   CHECK(v.iou >= 0.95);
   const Mesh os = render("openscad");
   const VoxelCompare e = voxel_compare(ours, os, 0.25);
@@ -201,9 +272,10 @@ TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.
 
 int main(int argc, char** argv) {
   if (!std::filesystem::exists(layout_path())) {
-    std::printf("SKIPPED: the prototype's reference data is not at %s (it lives in ../shared beside the repository and "
-                "is never committed; set POPUP90_SHARED to its folder)\n",
-                layout_path().c_str());
+    std::printf(
+        "SKIPPED: the prototype's reference data is not at %s (it lives in ../shared beside the repository and "
+        "is never committed; set POPUP90_SHARED to its folder)\n",
+        layout_path().c_str());
     return 77;
   }
   doctest::Context ctx(argc, argv);

@@ -41,7 +41,8 @@ TEST_SUITE("constraints") {
           "component 1: minimum height: height 69.0 leaves 1.0 of the 70.0 mm wall above, < T = 2.0");
     // Nested: a step in front of V(1) as tall as V(1) minus less than T.
     CHECK(only(make_design(kBase, {{1, 0, FoldKind::base, 15, 70, 40, 30}, {2, 1, FoldKind::vertical, 10, 20, 39, 10}}),
-               Rule::minimum_height) == "component 2: minimum height: height 39.0 leaves 1.0 of the 40.0 mm wall above, < T = 2.0");
+               Rule::minimum_height) ==
+          "component 2: minimum height: height 39.0 leaves 1.0 of the 40.0 mm wall above, < T = 2.0");
   }
 
   TEST_CASE("minimum width") {
@@ -51,7 +52,9 @@ TEST_SUITE("constraints") {
 
   TEST_CASE("fold length: what is left of a fold between cut-outs is >= nozzle") {
     const std::string s = only(make_design(kBase, {{1, 0, FoldKind::base, 0.7, 30, 20, 20}}), Rule::fold_length);
-    CHECK(s == "base: fold length: the base fold keeps a hinge of 0.2 mm at x [0.0, 0.2] < nozzle = 0.4 (next to component 1)");
+    CHECK(s ==
+          "base: fold length: the base fold keeps a hinge of 0.2 mm at x [0.0, 0.2] < nozzle = 0.4 (next to component "
+          "1)");
     // Two children on V(1) leave 0.3 mm of its vertical fold between their cut-outs.
     const auto d = make_design(kBase, {{1, 0, FoldKind::base, 15, 70, 40, 30},
                                        {2, 1, FoldKind::vertical, 5, 20, 20, 10},
@@ -65,9 +68,12 @@ TEST_SUITE("constraints") {
                Rule::connectivity)
               .find("component 1: connectivity: its vertical fold [15.0, 85.0] is severed") == 0);
     // Entirely beside its parent: its horizontal... vertical patch stands on nothing.
-    CHECK(only(make_design(kBase, {{1, 0, FoldKind::base, 15, 50, 40, 30}, {2, 1, FoldKind::horizontal, 60, 10, 10, 10}}),
-               Rule::connectivity)
-              .find("component 2: connectivity: its vertical fold [75.0, 85.0] does not touch the patch it is hinged to") == 0);
+    CHECK(
+        only(make_design(kBase, {{1, 0, FoldKind::base, 15, 50, 40, 30}, {2, 1, FoldKind::horizontal, 60, 10, 10, 10}}),
+             Rule::connectivity)
+            .find(
+                "component 2: connectivity: its vertical fold [75.0, 85.0] does not touch the patch it is hinged to") ==
+        0);
   }
 
   TEST_CASE("no overlap: unrelated footprints keep a gap >= g") {
@@ -77,8 +83,10 @@ TEST_SUITE("constraints") {
                Rule::no_overlap)
               .find("flat footprint overlaps component 2") != std::string::npos);
     // A nested component of another branch reaching into a footprint counts too.
-    CHECK(only(make_design(kBase, {{1, 0, FoldKind::base, 10, 60, 40, 30}, {2, 1, FoldKind::horizontal, 5, 10, 5, 10},
-                                   {3, 0, FoldKind::base, 80, 10, 10, 10}, {4, 3, FoldKind::horizontal, -68, 70, 5, 5}}),
+    CHECK(only(make_design(kBase, {{1, 0, FoldKind::base, 10, 60, 40, 30},
+                                   {2, 1, FoldKind::horizontal, 5, 10, 5, 10},
+                                   {3, 0, FoldKind::base, 80, 10, 10, 10},
+                                   {4, 3, FoldKind::horizontal, -68, 70, 5, 5}}),
                Rule::no_overlap)
               .find("overlaps") != std::string::npos);
   }
@@ -97,11 +105,13 @@ TEST_SUITE("constraints") {
                                        {3, 0, FoldKind::base, 45, 45, 30, 20},
                                        {2, 3, FoldKind::vertical, -3.8, 10, 15, 8}});
     CHECK(only(d, Rule::sliver) ==
-          "component 1: sliver: the material between its cut-out and that of component 2 is 0.2 mm wide (1.2 apart minus 2 g), < nozzle = 0.4");
+          "component 1: sliver: the material between its cut-out and that of component 2 is 0.2 mm wide (1.2 apart "
+          "minus 2 g), < nozzle = 0.4");
   }
 
   TEST_CASE("every violation is reported, not only the first") {
-    const auto v = check(make_design(kBase, {{1, 0, FoldKind::base, 20, 0.3, 1.5, 20}, {2, 0, FoldKind::base, 60, 20, 20, 1}}));
+    const auto v =
+        check(make_design(kBase, {{1, 0, FoldKind::base, 20, 0.3, 1.5, 20}, {2, 0, FoldKind::base, 60, 20, 20, 1}}));
     CHECK(v.size() == 3);
   }
 }

@@ -63,11 +63,11 @@ TEST_SUITE("csg") {
       FAIL("no module " << module);
       return size_t{0};
     };
-    CHECK(cuts_of("base_floor") == 2);         // 1, and 2 which reaches below 1's footprint
-    CHECK(cuts_of("base_wall") == 2);          // 1, and 3 which reaches above it
-    CHECK(cuts_of("patch_1_vertical") == 2);   // 2 and 4 (4 reaches above 2's footprint)
-    CHECK(cuts_of("patch_1_horizontal") == 1); // 3
-    CHECK(cuts_of("patch_3_vertical") == 1);   // overhang beyond H(1)
+    CHECK(cuts_of("base_floor") == 2);          // 1, and 2 which reaches below 1's footprint
+    CHECK(cuts_of("base_wall") == 2);           // 1, and 3 which reaches above it
+    CHECK(cuts_of("patch_1_vertical") == 2);    // 2 and 4 (4 reaches above 2's footprint)
+    CHECK(cuts_of("patch_1_horizontal") == 1);  // 3
+    CHECK(cuts_of("patch_3_vertical") == 1);    // overhang beyond H(1)
   }
 }
 

@@ -16,9 +16,7 @@ using namespace popup90::test;
 namespace {
 
 // The `single` example: base 80 x 50 x 40, one component at x 20..60 (height 30, depth 20).
-Design single() {
-  return make_design({80, 50, 40}, {{1, 0, FoldKind::base, 20, 40, 30, 20}});
-}
+Design single() { return make_design({80, 50, 40}, {{1, 0, FoldKind::base, 20, 40, 30, 20}}); }
 
 bool valid(const Design& d) { return check_constraints(d, Kinematics(d)).empty(); }
 
@@ -75,17 +73,17 @@ TEST_SUITE("edit") {
     const Component& c = *d.find(2);
     CHECK(c.parent == 1);
     CHECK(c.fold == FoldKind::vertical);
-    CHECK(c.width == doctest::Approx(32));   // 0.8 x 40
+    CHECK(c.width == doctest::Approx(32));     // 0.8 x 40
     CHECK(c.height == doctest::Approx(10.5));  // 0.35 x 30
-    CHECK(c.depth == doctest::Approx(7));    // 0.35 x 20
-    CHECK(c.x == doctest::Approx(4));        // centred: (40 - 32) / 2
+    CHECK(c.depth == doctest::Approx(7));      // 0.35 x 20
+    CHECK(c.x == doctest::Approx(4));          // centred: (40 - 32) / 2
     CHECK(valid(d));
     // On the base: free 0..19.5 and 60.5..80 (equal); the first is used, 0.8 x 19.5 = 15.6 wide.
     add_component(d, parse_fold_ref(d, "base"), {});
     const Component& b = *d.find(3);
     CHECK(b.width == doctest::Approx(15.6));
-    CHECK(b.height == doctest::Approx(17.5));  // 0.35 x 50
-    CHECK(b.depth == doctest::Approx(14));     // 0.35 x 40
+    CHECK(b.height == doctest::Approx(17.5));           // 0.35 x 50
+    CHECK(b.depth == doctest::Approx(14));              // 0.35 x 40
     CHECK(std::abs(b.x + b.width / 2 - 9.75) < 0.051);  // centred, on the 0.1 mm grid
     CHECK(valid(d));
   }
@@ -153,10 +151,12 @@ TEST_SUITE("edit") {
   TEST_CASE("list: the tree with sizes, fold positions and free spans in X") {
     const std::string t = tree_text(tree_design());
     CHECK(t.find("test: base 100 x 70 x 50 mm") != std::string::npos);
-    CHECK(t.find("base fold at y 0, z 0, x 0..100 (wall 70, floor 50): free x 0..14.5, 85.5..100") != std::string::npos);
+    CHECK(t.find("base fold at y 0, z 0, x 0..100 (wall 70, floor 50): free x 0..14.5, 85.5..100") !=
+          std::string::npos);
     CHECK(t.find("├── 1 on base") == std::string::npos);  // the only child of the base is the last
     CHECK(t.find("└── 1 on base: x 15..85 (offset 15), width 70, height 40, depth 30") != std::string::npos);
-    CHECK(t.find("1.vertical fold at y -30, z 0, x 15..85 (wall 40, floor 20): free x 15..24.5, 45.5..85") != std::string::npos);
+    CHECK(t.find("1.vertical fold at y -30, z 0, x 15..85 (wall 40, floor 20): free x 15..24.5, 45.5..85") !=
+          std::string::npos);
     CHECK(t.find("4 on 2.horizontal") != std::string::npos);
   }
 
@@ -170,7 +170,7 @@ TEST_SUITE("edit") {
     CHECK(d.base.height == 44);  // 40 - 1 (sunk) + 5
     const auto& t = d.target->translate;
     CHECK(t[0] + (box.min.x + box.max.x) / 2 == doctest::Approx(25));  // centred
-    CHECK(t[1] + box.max.y == doctest::Approx(12));                     // 0.4 x 30 behind the wall
-    CHECK(t[2] + box.min.z == doctest::Approx(-kSink));                  // bottom below the floor
+    CHECK(t[1] + box.max.y == doctest::Approx(12));                    // 0.4 x 30 behind the wall
+    CHECK(t[2] + box.min.z == doctest::Approx(-kSink));                // bottom below the floor
   }
 }

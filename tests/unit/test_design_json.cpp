@@ -57,7 +57,8 @@ TEST_SUITE("design") {
     CHECK(error_of(with("\"width\": 100", "\"width\": 1e308")).find("base.width: is 1e+308 mm, more than") !=
           std::string::npos);
     CHECK(error_of(with("\"width\": 100", "\"width\": 0")) == "d.popup.json: base.width: must be > 0, got 0");
-    CHECK(error_of(with("\"id\": 1, \"parent\": 0", "\"id\": 2, \"parent\": 0")) == "d.popup.json: components[1].id: duplicate id 2 (also components[0])");
+    CHECK(error_of(with("\"id\": 1, \"parent\": 0", "\"id\": 2, \"parent\": 0")) ==
+          "d.popup.json: components[1].id: duplicate id 2 (also components[0])");
     CHECK(error_of(with("\"id\": 2", "\"id\": 2.5")) == "d.popup.json: components[0].id: expected an integer, got 2.5");
     CHECK(error_of(with("\"parent\": 1", "\"parent\": 9")) ==
           "d.popup.json: components[0].parent: parent 9 is not a component of this design");
@@ -68,7 +69,8 @@ TEST_SUITE("design") {
     CHECK(error_of(with("\"fold\": \"vertical\"", "\"fold\": \"sideways\"")).find("components[0].fold: must be") !=
           std::string::npos);
     CHECK(error_of(with("popup90/1", "popup90/7")).find("format: unsupported format") != std::string::npos);
-    CHECK(error_of(with("\"name\": \"t\",", "\"name\": \"t\", \"name\": \"u\",")) == "d.popup.json: name: duplicate key");
+    CHECK(error_of(with("\"name\": \"t\",", "\"name\": \"t\", \"name\": \"u\",")) ==
+          "d.popup.json: name: duplicate key");
     CHECK(error_of(with("\"height\": 20,", "\"height\": 20, \"height\": 21,")) ==
           "d.popup.json: components[0].height: duplicate key");
     CHECK(error_of(with("\"components\": [", "\"print\": {\"T\": 2, \"T_f\": 2}, \"components\": [")) ==

@@ -45,7 +45,8 @@ TEST_SUITE("files") {
     CHECK_THROWS_WITH_AS(write_file_atomic((d / "loop").string(), "z"), doctest::Contains("symbolic link loop"), Error);
     CHECK(file_problem((d / "real").string()) == "is a folder, not a file");
     CHECK(file_problem((d / "none").string()) == "no such file");
-    for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().filename().string().find(".popup90-") == std::string::npos);
+    for (const auto& e : fs::directory_iterator(d))
+      CHECK(e.path().filename().string().find(".popup90-") == std::string::npos);
   }
 
   TEST_CASE("an output set writes all or nothing, and refuses before any work") {
@@ -56,7 +57,7 @@ TEST_SUITE("files") {
       out.plan("a.txt");
       write_file_atomic(out.staged("a.txt"), "A");
       CHECK(fs::exists(d / "new"));  // the staging folder lives inside it
-    }  // not committed: nothing stays, not even the folder it made
+    }                                // not committed: nothing stays, not even the folder it made
     CHECK(!fs::exists(d / "new"));
 
     fs::create_directories(d / "out");
@@ -69,13 +70,15 @@ TEST_SUITE("files") {
       CHECK_THROWS_WITH_AS(out.plan("input.txt"), doctest::Contains("is the design file"), Error);
       fs::create_directories(d / "out/dir.txt");
       CHECK_THROWS_WITH_AS(out.plan("dir.txt"), doctest::Contains("is a folder, not a file"), Error);
-      CHECK_THROWS_WITH_AS(out.plan(std::string(300, 'n')), doctest::Contains("more than the file system allows"), Error);
+      CHECK_THROWS_WITH_AS(out.plan(std::string(300, 'n')), doctest::Contains("more than the file system allows"),
+                           Error);
       const OutputSet::Guard mine = [](const std::string& path, const std::string& text) {
         if (text != "old b") throw Error(path + ": changed");
       };
       out.plan("a.txt");
       out.plan("b.txt", mine);
-      out.plan_merged("m.txt", [](const std::optional<std::string>& old) { return old ? *old + "+" : std::string("first"); });
+      out.plan_merged("m.txt",
+                      [](const std::optional<std::string>& old) { return old ? *old + "+" : std::string("first"); });
       write_file_atomic(out.staged("a.txt"), "new a");
       write_file_atomic(out.staged("b.txt"), "new b");
       // Changed by someone else before the commit: the guard refuses again, nothing is replaced.
@@ -87,14 +90,16 @@ TEST_SUITE("files") {
     {
       OutputSet out((d / "out").string(), inputs);
       out.plan("a.txt");
-      out.plan_merged("m.txt", [](const std::optional<std::string>& old) { return old ? *old + "+" : std::string("first"); });
+      out.plan_merged("m.txt",
+                      [](const std::optional<std::string>& old) { return old ? *old + "+" : std::string("first"); });
       write_file_atomic(out.staged("a.txt"), "new a");
       CHECK(out.unstaged("at " + out.staged("a.txt")) == "at " + (d / "out/a.txt").string());
       CHECK(out.commit().size() == 2);
     }
     CHECK(read_text_file((d / "out/a.txt").string()) == "new a");
     CHECK(read_text_file((d / "out/m.txt").string()) == "first");
-    for (const auto& e : fs::directory_iterator(d / "out")) CHECK(e.path().filename().string().find(".popup90-") == std::string::npos);
+    for (const auto& e : fs::directory_iterator(d / "out"))
+      CHECK(e.path().filename().string().find(".popup90-") == std::string::npos);
   }
 
   TEST_CASE("temporaries of this host's processes that are gone are removed, others kept") {
@@ -122,13 +127,15 @@ TEST_SUITE("files") {
     CHECK_THROWS_WITH_AS(parse_json_strict(deep, "f.json"), doctest::Contains("nested deeper than 32 levels"), Error);
     CHECK_THROWS_WITH_AS(parse_json_strict("{\"a\": \"" + std::string(5000, 'x') + "\"}", "f.json"),
                          doctest::Contains("f.json: a: a string of 5000 bytes, more than the limit of 4096"), Error);
-    CHECK_THROWS_WITH_AS(parse_json_strict("{\"a\": 1, \"a\": 2}", "f.json"), doctest::Contains("f.json: a: duplicate key"), Error);
+    CHECK_THROWS_WITH_AS(parse_json_strict("{\"a\": 1, \"a\": 2}", "f.json"),
+                         doctest::Contains("f.json: a: duplicate key"), Error);
     JsonLimits l;
     l.arrays["c"] = {3, "things"};
     CHECK_NOTHROW(parse_json_strict("{\"c\": [1, 2, 3], \"d\": [1, 2, 3, 4]}", "f.json", l));
     CHECK_THROWS_WITH_AS(parse_json_strict("{\"c\": [1, 2, 3, 4]}", "f.json", l),
                          doctest::Contains("f.json: c: more than 3 things, popup90's limit"), Error);
-    CHECK_THROWS_WITH_AS(parse_json_strict("{\n\"a\": }", "f.json"), doctest::Contains("f.json:2:6: invalid JSON: syntax error"), Error);
+    CHECK_THROWS_WITH_AS(parse_json_strict("{\n\"a\": }", "f.json"),
+                         doctest::Contains("f.json:2:6: invalid JSON: syntax error"), Error);
     CHECK(describe_json(nlohmann::json::parse("[1, [2], 3]")) == "an array of 3 values");
     CHECK(describe_json(nlohmann::json(std::string(100, 'a'))).size() < 50);
     CHECK(quote_text(std::string("a\0b\nc", 5)) == "\"a\\u0000b\\nc\"");

@@ -37,8 +37,9 @@ std::string tetra(bool drop_face = false, bool inside_out = false, double dx = 0
     s += std::to_string(p[0] + dx) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
   const int f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   for (int i = 0; i < (drop_face ? 3 : 4); ++i)
-    s += inside_out ? "3 " + std::to_string(f[i][0]) + " " + std::to_string(f[i][2]) + " " + std::to_string(f[i][1]) + "\n"
-                    : "3 " + std::to_string(f[i][0]) + " " + std::to_string(f[i][1]) + " " + std::to_string(f[i][2]) + "\n";
+    s += inside_out
+             ? "3 " + std::to_string(f[i][0]) + " " + std::to_string(f[i][2]) + " " + std::to_string(f[i][1]) + "\n"
+             : "3 " + std::to_string(f[i][0]) + " " + std::to_string(f[i][1]) + " " + std::to_string(f[i][2]) + "\n";
   return s;
 }
 
@@ -80,7 +81,8 @@ TEST_SUITE("target") {
     std::string two = "OFF\n8 8 0\n";
     for (double dx : {0.0, 3.0})
       for (auto p : {std::array<double, 3>{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}})
-        two += std::to_string(p[0] + dx) + " " + std::to_string(p[1] + dx / 3) + " " + std::to_string(p[2] + dx / 3) + "\n";
+        two += std::to_string(p[0] + dx) + " " + std::to_string(p[1] + dx / 3) + " " + std::to_string(p[2] + dx / 3) +
+               "\n";
     for (int o : {0, 4})
       for (auto f : {std::array<int, 3>{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})
         two += "3 " + std::to_string(f[0] + o) + " " + std::to_string(f[1] + o) + " " + std::to_string(f[2] + o) + "\n";

@@ -22,7 +22,8 @@ TEST_SUITE("tune") {
     CHECK(g.back() == doctest::Approx(0.7));
     CHECK(parse_sweep("2", "--T").values() == std::vector<double>{2});
     CHECK(parse_sweep("1:0.4:2", "--T").values().size() == 3);  // 1, 1.4, 1.8: 2 is not reached
-    CHECK_THROWS_WITH_AS(parse_sweep("1:2", "--T"), "--T 1:2: expected FROM:STEP:TO (e.g. 1:0.5:3) or one value, in mm", Error);
+    CHECK_THROWS_WITH_AS(parse_sweep("1:2", "--T"), "--T 1:2: expected FROM:STEP:TO (e.g. 1:0.5:3) or one value, in mm",
+                         Error);
     CHECK_THROWS_WITH_AS(parse_sweep("0:1:2", "--T"), "--T 0:1:2: values must be lengths in (0, 100] mm", Error);
     CHECK_THROWS_WITH_AS(parse_sweep("1:0:2", "--T"), "--T 1:0:2: need FROM <= TO and a STEP > 0", Error);
     CHECK_THROWS_AS(parse_sweep("0.1:0.05:5", "--g_f"), Error);  // 99 values
@@ -59,7 +60,8 @@ TEST_SUITE("tune") {
     std::map<std::string, double> o{{"T", 3.0}};  // as -D T=3
     apply_profile(p, o);
     CHECK(o == std::map<std::string, double>{{"T", 3.0}, {"T_f", 0.25}, {"g_f", 0.3}});
-    CHECK_THROWS_WITH_AS(save_profile({"x", {{"depth", 1.0}}}, path), doctest::Contains("unknown print parameter \"depth\""), Error);
+    CHECK_THROWS_WITH_AS(save_profile({"x", {{"depth", 1.0}}}, path),
+                         doctest::Contains("unknown print parameter \"depth\""), Error);
     CHECK_THROWS_WITH_AS(find_profile("nope", path), doctest::Contains("(saved: pla-ish)"), Error);
     CHECK_THROWS_AS(check_profile_name("a/b"), Error);
 

@@ -31,8 +31,8 @@ struct Plate {
   double piece_width = 24;   // along the fold
   double patch_length = 14;  // each patch, across the fold
   double spacing = 4;
-  double label_height = 0.4; // embossed; 0: no labels
-  size_t pieces() const;     // concave pieces + convex + g-gap
+  double label_height = 0.4;           // embossed; 0: no labels
+  size_t pieces() const;               // concave pieces + convex + g-gap
   std::array<double, 2> size() const;  // extent of the plate in x and y, as calibrate.scad lays it out
 };
 // Error for a plate that cannot be printed: T_f not below every T, a plate larger than the bed, ...
@@ -54,7 +54,7 @@ struct CalibrateResult {
   std::optional<SliceRun> slice;  // with CalibrateOptions::slice
   MeshReport report;
   std::string openscad_version;
-  double seconds = 0;  // openscad's time
+  double seconds = 0;              // openscad's time
   std::vector<std::string> files;  // every file written
 };
 // Writes OUT/calibrate.scad, OUT/popup90.scad and OUT/calibrate.json, renders OUT/calibrate.stl

@@ -14,7 +14,7 @@ const char* to_string(Rule r);
 struct Violation {
   int component = 0;  // 0: the base / the whole design
   Rule rule{};
-  std::string message;  // the numbers involved, e.g. "height 1.5 < T = 2.0"
+  std::string message;      // the numbers involved, e.g. "height 1.5 < T = 2.0"
   std::string str() const;  // "component 7: minimum height: height 1.5 < T = 2.0"
 };
 

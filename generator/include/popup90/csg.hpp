@@ -63,15 +63,17 @@ struct Node;
 using NodeP = std::shared_ptr<const Node>;
 struct Node {
   enum class Op {
-    unite, intersect, subtract,  // children; subtract: first minus the others
-    slab,                        // Slab in the flat frame
-    cut,                         // Cut in the flat frame (through the slab)
-    box,                         // Box
-    target,                      // the target mesh, placed in the 90° frame
-    to_folded,                   // child (flat frame) posed at 90°: p90_pose(kind, pivot, 90)
-    to_flat,                     // child (90° frame) laid flat: inverse of to_folded
-    call,                        // the named module `name`
-    outline_cut,                 // projection of the children (flat) offset by g, within band, through the slab
+    unite,
+    intersect,
+    subtract,     // children; subtract: first minus the others
+    slab,         // Slab in the flat frame
+    cut,          // Cut in the flat frame (through the slab)
+    box,          // Box
+    target,       // the target mesh, placed in the 90° frame
+    to_folded,    // child (flat frame) posed at 90°: p90_pose(kind, pivot, 90)
+    to_flat,      // child (90° frame) laid flat: inverse of to_folded
+    call,         // the named module `name`
+    outline_cut,  // projection of the children (flat) offset by g, within band, through the slab
   };
   Op op{};
   std::vector<NodeP> kids;
@@ -112,18 +114,18 @@ struct Module {
 // One patch: its body in the flat frame, placed at θ by the rigid pose of its PatchRef.
 struct PatchSolid {
   PatchRef ref;
-  std::string module;  // "patch_3_vertical", "base_wall"
-  std::string doc;     // what it is, for the generated comment
-  Vec3 pivot;          // concave fold origin at 90° (pose centre)
-  Slab slab;           // its rectangle slab (flat frame)
+  std::string module;     // "patch_3_vertical", "base_wall"
+  std::string doc;        // what it is, for the generated comment
+  Vec3 pivot;             // concave fold origin at 90° (pose centre)
+  Slab slab;              // its rectangle slab (flat frame)
   std::vector<Cut> cuts;  // planar cut-outs and gaps (flat frame)
-  NodeP body;          // the whole patch solid (flat frame)
-  bool planar = true;  // body == slab − cuts (the analytic volume applies)
+  NodeP body;             // the whole patch solid (flat frame)
+  bool planar = true;     // body == slab − cuts (the analytic volume applies)
   // What the target made of it (for the report): rectangle without a target, trimmed, or a
   // rectangle it fell back to (and why); its relief; the hinge left at its folds (mm of x).
   enum class Shape { rectangle, trimmed, fallback } shape = Shape::rectangle;
   std::string why;
-  double relief_volume = 0;        // mm³ at the design's parameters
+  double relief_volume = 0;  // mm³ at the design's parameters
   double hinge_concave = 0, hinge_convex = 0;
 };
 
@@ -131,8 +133,8 @@ struct Program {
   std::string name;
   PrintParams defaults;
   Rect card;
-  std::string target_file;       // "" for planar designs; else the cleaned target beside the .scad
-  std::vector<Module> modules;   // helpers the patches call, in dependency order
+  std::string target_file;      // "" for planar designs; else the cleaned target beside the .scad
+  std::vector<Module> modules;  // helpers the patches call, in dependency order
   std::vector<PatchSolid> patches;
   std::vector<std::string> notes;  // decisions the generator took (fallbacks, islands), for the report
   struct Stats {

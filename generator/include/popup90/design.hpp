@@ -30,11 +30,11 @@ struct Target {
 
 // Print parameters (paper §3.2), millimetres.
 struct PrintParams {
-  double T = 2.0;      // patch thickness
-  double T_f = 0.2;    // hinge web thickness
-  double g = 0.5;      // gap between disconnected patches
-  double g_f = 0.5;    // hinge gap
-  double nozzle = 0.4; // nozzle diameter: minimum width and fold length
+  double T = 2.0;       // patch thickness
+  double T_f = 0.2;     // hinge web thickness
+  double g = 0.5;       // gap between disconnected patches
+  double g_f = 0.5;     // hinge gap
+  double nozzle = 0.4;  // nozzle diameter: minimum width and fold length
   std::array<double, 3> bed{220, 220, 250};
 };
 

@@ -17,7 +17,7 @@ constexpr size_t kMaxFileBytes = size_t(1) << 30;
 std::string file_problem(const std::string& path);
 // Reads a regular file; Error "PATH: <file_problem>" or "PATH: N bytes, more than ... " otherwise.
 std::string read_text_file(const std::string& path, size_t max_bytes = kMaxFileBytes);
-bool file_exists(const std::string& path);  // anything at the path, links followed
+bool file_exists(const std::string& path);                   // anything at the path, links followed
 bool same_file(const std::string& a, const std::string& b);  // one file (device and inode), both existing
 
 // Error "PATH: is ROLE (INPUT); popup90 never writes over its input" when `path` is the file

@@ -15,11 +15,11 @@
 namespace popup90 {
 
 struct JsonLimits {
-  size_t depth = 32;      // nested arrays and objects
-  size_t string = 4096;   // bytes of one string or key
+  size_t depth = 32;     // nested arrays and objects
+  size_t string = 4096;  // bytes of one string or key
   struct Array {
     size_t max;
-    std::string what;     // "components": the error says "more than 1000 components"
+    std::string what;  // "components": the error says "more than 1000 components"
   };
   std::map<std::string, Array> arrays;  // by path, e.g. "components"
 };

@@ -42,15 +42,15 @@ struct Rect {
 
 struct ComponentGeometry {
   int id = 0;
-  int parent = -1;         // -1 for the base
+  int parent = -1;  // -1 for the base
   FoldKind attach = FoldKind::base;
-  int level = 0;           // 0 base, 1 its children, ...
-  double x0 = 0, x1 = 0;   // X range
-  double a = 0, b = 0;     // height of V, depth of H (base: H and D)
-  Fold attached;           // the parent's fold F this component straddles (base: unused)
-  Fold vfold, hfold;       // fold at the foot of V(C) / at the back of H(C); base: both = base fold
-  PatchRef floor_support;  // patch V(C)'s concave fold stands on: floor(F)
-  PatchRef wall_support;   // patch H(C)'s concave fold hangs on: wall(F)
+  int level = 0;                     // 0 base, 1 its children, ...
+  double x0 = 0, x1 = 0;             // X range
+  double a = 0, b = 0;               // height of V, depth of H (base: H and D)
+  Fold attached;                     // the parent's fold F this component straddles (base: unused)
+  Fold vfold, hfold;                 // fold at the foot of V(C) / at the back of H(C); base: both = base fold
+  PatchRef floor_support;            // patch V(C)'s concave fold stands on: floor(F)
+  PatchRef wall_support;             // patch H(C)'s concave fold hangs on: wall(F)
   double Y_V = 0, Y_C = 0, Y_H = 0;  // flat y' of the V fold, convex fold, H fold
   std::vector<int> children;         // ids, sorted by x0
 };

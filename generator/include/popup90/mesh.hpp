@@ -31,13 +31,13 @@ Mesh as_stored(const Mesh& m);
 
 struct MeshReport {
   size_t vertices = 0, triangles = 0;
-  size_t boundary_edges = 0;      // used by one triangle
-  size_t nonmanifold_edges = 0;   // used by more than two
-  size_t misoriented_edges = 0;   // two uses in the same direction
-  size_t nonmanifold_vertices = 0;// more than one fan of triangles around the vertex
+  size_t boundary_edges = 0;        // used by one triangle
+  size_t nonmanifold_edges = 0;     // used by more than two
+  size_t misoriented_edges = 0;     // two uses in the same direction
+  size_t nonmanifold_vertices = 0;  // more than one fan of triangles around the vertex
   size_t degenerate_triangles = 0;
-  size_t components = 0;          // connected through shared vertices
-  double volume = 0;              // signed; > 0 for outward orientation
+  size_t components = 0;  // connected through shared vertices
+  double volume = 0;      // signed; > 0 for outward orientation
   Box3 bbox;
   bool closed_manifold() const {
     return boundary_edges == 0 && nonmanifold_edges == 0 && misoriented_edges == 0 && nonmanifold_vertices == 0;

@@ -24,7 +24,7 @@ class Solid {
   explicit Solid(std::shared_ptr<const Impl> p);
   bool empty() const;
   size_t triangles() const;
-  Mesh mesh() const;                    // rounded to double
+  Mesh mesh() const;  // rounded to double
   Box3 bbox() const;
   double volume() const;
   std::vector<Solid> components() const;  // connected pieces
@@ -42,8 +42,8 @@ class NativeEngine {
   // Points the engine at the same program after it moved (results stay cached by node).
   void rebind(const csg::Program& prog);
 
-  Solid eval(const csg::NodeP& n);          // modules (call nodes) are evaluated once
-  Solid eval_patch(size_t i);               // program.patches[i].body
+  Solid eval(const csg::NodeP& n);  // modules (call nodes) are evaluated once
+  Solid eval_patch(size_t i);       // program.patches[i].body
   // The x ranges the program will meet the target in (one per component): lets the engine cut
   // the target into nested pieces once, so each region meets only the piece around it.
   void plan_target_crops(const std::vector<std::pair<double, double>>& x_ranges);

@@ -28,7 +28,7 @@ struct Prepared {
   TargetInfo target_info;
   std::vector<Violation> violations;
   csg::Program program;
-  double min_length = 0;  // shortest patch / free length (T must not exceed it)
+  double min_length = 0;                 // shortest patch / free length (T must not exceed it)
   std::shared_ptr<NativeEngine> engine;  // took the builder's decisions; reused by native renders
 };
 enum class Upto { checks, program };
@@ -43,7 +43,7 @@ void build(Prepared& p, bool progress = false);
 struct GenerateOptions {
   std::string out_dir;
   bool standalone = false;
-  bool force = false;  // overwrite a .scad (or popup90.scad, NAME.json) the user edited or owns
+  bool force = false;             // overwrite a .scad (or popup90.scad, NAME.json) the user edited or owns
   std::vector<Profile> profiles;  // the saved profiles, offered as Customizer parameter sets
 };
 struct Generated {
@@ -66,7 +66,7 @@ struct Verification {
 struct RenderOptions {
   std::string stl_path;
   std::string engine = "openscad";  // openscad | native
-  std::string openscad;  // explicit binary, or "" for PATH
+  std::string openscad;             // explicit binary, or "" for PATH
   std::string part = "print";
   double theta = 90;
   std::vector<std::string> defines;  // passed to openscad as -D; print parameters among them must
@@ -75,17 +75,17 @@ struct RenderOptions {
   bool force = false;
   std::vector<Profile> profiles;  // as GenerateOptions::profiles
   bool progress = true;
-  bool verify = false;  // print part: run the fold check into the report
-  bool slice = false;   // print part: slice with prusa-slicer (NAME.gcode) into the report
-  bool previews = false;  // print part: NAME.folded.png, NAME.135.png, NAME.print.png (openscad)
-  int frames = 0;         // with previews: NAME.fold_000.png ... (that many, 180° to 90°)
+  bool verify = false;                   // print part: run the fold check into the report
+  bool slice = false;                    // print part: slice with prusa-slicer (NAME.gcode) into the report
+  bool previews = false;                 // print part: NAME.folded.png, NAME.135.png, NAME.print.png (openscad)
+  int frames = 0;                        // with previews: NAME.fold_000.png ... (that many, 180° to 90°)
   double timeout = kDefaultToolTimeout;  // seconds each external tool may run (0: no limit)
 };
 struct RenderResult {
   std::string engine;
   std::string scad_path;
-  std::string svg_path;  // the flat pattern (print part)
-  std::string threemf_path, report_path;  // NAME.3mf, NAME.report.md (and .json) beside the STL
+  std::string svg_path;                      // the flat pattern (print part)
+  std::string threemf_path, report_path;     // NAME.3mf, NAME.report.md (and .json) beside the STL
   std::optional<Verification> verification;  // with verify
   std::vector<std::string> slicer_problems;  // with slice: what the slicer complained about
   std::vector<std::string> pngs;             // with previews

@@ -9,8 +9,8 @@
 namespace popup90 {
 
 struct PreviewOptions {
-  std::string openscad;   // explicit binary, or "" for PATH
-  int frames = 0;         // > 1: also NAME.fold_000.png ... from 180° to 90°
+  std::string openscad;  // explicit binary, or "" for PATH
+  int frames = 0;        // > 1: also NAME.fold_000.png ... from 180° to 90°
   bool progress = false;
   double timeout = kDefaultToolTimeout;  // seconds per picture (0: no limit)
 };

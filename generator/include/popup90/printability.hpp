@@ -11,18 +11,18 @@
 namespace popup90 {
 
 struct HingeMeasure {
-  std::string name;         // "the concave fold of the vertical patch of component 3"
-  double y = 0;             // flat y' of the gap centre where it was measured
-  double length = 0;        // mm of web along x (all pieces)
-  double shortest = 0;      // shortest piece, mm
-  double thickness = 0;     // measured web thickness (mm), mean over the samples
+  std::string name;      // "the concave fold of the vertical patch of component 3"
+  double y = 0;          // flat y' of the gap centre where it was measured
+  double length = 0;     // mm of web along x (all pieces)
+  double shortest = 0;   // shortest piece, mm
+  double thickness = 0;  // measured web thickness (mm), mean over the samples
   int pieces = 0;
 };
 
 struct Printability {
   std::vector<HingeMeasure> hinges;
-  double sliver_area = 0;   // mm² of strips narrower than the nozzle (top view)
-  int corner_tips = 0;      // acute corners whose points are thinner than the nozzle (not refused)
+  double sliver_area = 0;  // mm² of strips narrower than the nozzle (top view)
+  int corner_tips = 0;     // acute corners whose points are thinner than the nozzle (not refused)
   double corner_tip_area = 0;
   std::vector<std::string> problems;  // empty: printable
   bool ok() const { return problems.empty(); }

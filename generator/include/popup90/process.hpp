@@ -8,8 +8,8 @@
 namespace popup90 {
 
 struct Captured {
-  int status = -1;         // exit code, or 128 + signal
-  std::string out;         // stdout + stderr, interleaved as written (the last 16 MiB)
+  int status = -1;  // exit code, or 128 + signal
+  std::string out;  // stdout + stderr, interleaved as written (the last 16 MiB)
   double seconds = 0;
   bool timed_out = false;  // stopped after the timeout (status then says how it ended)
 };

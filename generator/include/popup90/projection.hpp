@@ -18,6 +18,7 @@ std::vector<Ring> project_up(const Mesh& m, double clean = 0);
 constexpr double kClipperUnitsPerMm = 1e6;
 
 // The x intervals (merged) where the shadow `rings` covers the strip x [x0, x1] × y [y0, y1].
-std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0, double y1);
+std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
+                                                        double y1);
 
 }  // namespace popup90

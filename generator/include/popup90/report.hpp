@@ -15,19 +15,19 @@ namespace popup90 {
 struct Prepared;
 
 struct PatchReport {
-  std::string name;                 // "the vertical patch of component 3"
+  std::string name;  // "the vertical patch of component 3"
   int component = 0;
-  std::string kind;                 // vertical | horizontal
-  std::string shape;                // rectangle (no target) | trimmed | fallback
-  std::string why;                  // why it fell back
-  double relief_volume = 0;         // mm³
+  std::string kind;                            // vertical | horizontal
+  std::string shape;                           // rectangle (no target) | trimmed | fallback
+  std::string why;                             // why it fell back
+  double relief_volume = 0;                    // mm³
   double hinge_concave = 0, hinge_convex = 0;  // mm of hinge web along x
 };
 
 struct SliceEstimate {
-  std::string slicer;               // "PrusaSlicer 2.5.0"
-  std::string gcode;                // path
-  std::string time;                 // as the slicer prints it, e.g. "1h 2m 3s"
+  std::string slicer;  // "PrusaSlicer 2.5.0"
+  std::string gcode;   // path
+  std::string time;    // as the slicer prints it, e.g. "1h 2m 3s"
   double filament_mm = 0, filament_g = 0;
 };
 
@@ -36,14 +36,14 @@ struct FabricationReport {
   size_t components = 0, triangles = 0;
   double T = 0, T_f = 0, g = 0, g_f = 0, nozzle = 0;
   Box3 print_bbox;
-  double print_volume = 0;          // mm³
+  double print_volume = 0;  // mm³
   // Paper Table 1: height of the target (within the base box) vs height of the flat print.
   double target_height = 0, print_height = 0;
   // Coverage (paper §7): target volume inside the base box, the part of it the folded pop-up
   // fills, and what lies outside the base box (ignored by construction).
   bool has_target = false;
   double target_volume = 0, target_in_base = 0, covered = 0, target_outside_base = 0;
-  double overhang_area = 0;         // mm², downward faces steeper than 45° off the bed
+  double overhang_area = 0;  // mm², downward faces steeper than 45° off the bed
   std::vector<PatchReport> patches;
   std::vector<std::string> notes;
   std::optional<FoldCheck> fold;

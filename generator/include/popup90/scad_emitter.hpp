@@ -11,7 +11,7 @@ struct ScadOptions {
   std::string source;       // design file name, for the header
   std::string summary;      // one line about the design
   bool has_target = false;
-  double min_length = 0;    // shortest patch / free length: T must not exceed it
+  double min_length = 0;  // shortest patch / free length: T must not exceed it
 };
 
 std::string emit_scad(const csg::Program& prog, const ScadOptions& opt);

@@ -14,8 +14,8 @@ std::string find_prusa_slicer();
 
 struct SliceRun {
   SliceEstimate estimate;
-  bool manifold = false;               // PrusaSlicer's --info on the STL
-  std::vector<std::string> problems;   // lines of its output that mention errors, warnings or repairs
+  bool manifold = false;              // PrusaSlicer's --info on the STL
+  std::vector<std::string> problems;  // lines of its output that mention errors, warnings or repairs
   std::string log;
 };
 

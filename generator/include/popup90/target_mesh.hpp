@@ -10,7 +10,7 @@
 namespace popup90 {
 
 struct TargetInfo {
-  std::string path;                  // resolved file
+  std::string path;  // resolved file
   size_t triangles = 0;
   std::vector<std::string> repairs;  // what was repaired (safe repairs only)
   Box3 bbox;                         // placed, mm
