@@ -10,46 +10,59 @@ add_custom_command(
   DEPENDS ${RES_IN} ${CMAKE_CURRENT_SOURCE_DIR}/embed_resources.cmake
   COMMENT "Embedding templates/ and scad_lib/")
 
-add_library(popup90_core STATIC
-  src/builder.cpp
-  src/calibration.cpp
-  src/constraints.cpp
-  src/cleanup.cpp
-  src/csg.cpp
-  src/design_edit.cpp
-  src/design_json.cpp
-  src/error.cpp
-  src/files.cpp
-  src/json_reader.cpp
-  src/output_set.cpp
-  src/threemf.cpp
-  src/fold_check.cpp
-  src/kinematics.cpp
-  src/mesh.cpp
-  src/native_engine.cpp
-  src/openscad_runner.cpp
-  src/pipeline.cpp
-  src/previews.cpp
-  src/printability.cpp
-  src/profiles.cpp
-  src/process.cpp
-  src/projection.cpp
-  src/prototype_layout.cpp
-  src/report.cpp
-  src/scad_emitter.cpp
-  src/slicer.cpp
-  src/svg.cpp
-  src/target_mesh.cpp
-  ${RES_OUT})
-target_include_directories(popup90_core PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/resources)
-target_link_libraries(popup90_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL PkgConfig::polyclipping PkgConfig::libzip)
-# CGAL headers are slow to compile: only native_engine.cpp, target_mesh.cpp and fold_check.cpp include them.
-target_compile_definitions(popup90_core PUBLIC CGAL_HAS_NO_THREADS POPUP90_VERSION="${PROJECT_VERSION}" PRIVATE POPUP90_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_compile_options(popup90_core PRIVATE -Wall -Wextra)
-# GCC 12 reports "literal" + std::string as overlapping memcpy (GCC bug 105329): a false positive.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(popup90_core PRIVATE -Wno-restrict)
-endif()
+add_custom_target(popup90_resources_header DEPENDS ${RES_OUT})
+add_library(popup90_resources INTERFACE)
+target_include_directories(popup90_resources INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/resources)
+add_dependencies(popup90_resources popup90_resources_header)
+
+# One static library per layer, each linking only the layers below it (docs/ARCHITECTURE.md;
+# tests/layers.cmake fails the build's tests when a header of a higher layer is included):
+#   base -> geom -> model -> csg -> native | scad | verify -> build | products -> pipeline -> app
+# CGAL headers are slow to compile: only model/target_mesh.cpp, native/native_engine.cpp and
+# verify/fold_check.cpp include them.
+add_compile_definitions(POPUP90_VERSION="${PROJECT_VERSION}")
+function(popup90_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(popup90_${name} STATIC ${L_SOURCES})
+  target_include_directories(popup90_${name} PUBLIC include)
+  target_link_libraries(popup90_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  target_compile_definitions(popup90_${name} PRIVATE POPUP90_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(popup90_${name} PRIVATE -Wall -Wextra)
+  # GCC 12 reports "literal" + std::string as overlapping memcpy (GCC bug 105329): a false positive.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(popup90_${name} PRIVATE -Wno-restrict)
+  endif()
+endfunction()
+
+popup90_layer(base
+  SOURCES src/base/cleanup.cpp src/base/error.cpp src/base/files.cpp src/base/json_reader.cpp src/base/output_set.cpp
+          src/base/process.cpp
+  PUBLIC nlohmann_json::nlohmann_json)
+# Everything that may include CGAL agrees on it (lazy-exact locks cost 12-30 %, bench/).
+target_compile_definitions(popup90_base PUBLIC CGAL_HAS_NO_THREADS)
+popup90_layer(geom SOURCES src/geom/mesh.cpp src/geom/projection.cpp PUBLIC popup90_base glm::glm
+  PRIVATE PkgConfig::polyclipping)
+popup90_layer(model
+  SOURCES src/model/constraints.cpp src/model/design.cpp src/model/design_edit.cpp src/model/design_json.cpp
+          src/model/kinematics.cpp src/model/plate.cpp src/model/profiles.cpp src/model/prototype_layout.cpp
+          src/model/target_mesh.cpp
+  PUBLIC popup90_geom PRIVATE CGAL::CGAL)
+popup90_layer(csg SOURCES src/csg/csg.cpp PUBLIC popup90_model)
+popup90_layer(native SOURCES src/native/native_engine.cpp PUBLIC popup90_csg PRIVATE CGAL::CGAL PkgConfig::polyclipping)
+popup90_layer(scad
+  SOURCES src/scad/calibration_scad.cpp src/scad/openscad_runner.cpp src/scad/previews.cpp src/scad/scad_emitter.cpp
+  PUBLIC popup90_csg PRIVATE popup90_resources)
+popup90_layer(verify SOURCES src/verify/fold_check.cpp src/verify/printability.cpp PUBLIC popup90_model PRIVATE CGAL::CGAL)
+popup90_layer(build SOURCES src/build/builder.cpp PUBLIC popup90_csg popup90_native)
+popup90_layer(products
+  SOURCES src/products/report.cpp src/products/slicer.cpp src/products/svg.cpp src/products/threemf.cpp
+  PUBLIC popup90_csg popup90_verify PRIVATE PkgConfig::libzip popup90_resources)
+popup90_layer(pipeline SOURCES src/pipeline/calibrate.cpp src/pipeline/pipeline.cpp
+  PUBLIC popup90_build popup90_native popup90_products popup90_scad popup90_verify)
+# Everything, for the CLI, the tests and the fuzz targets.
+add_library(popup90_core INTERFACE)
+target_link_libraries(popup90_core INTERFACE popup90_pipeline)
 
 add_executable(popup90 app/main.cpp app/edit_commands.cpp app/watch.cpp app/tune_commands.cpp)
 target_link_libraries(popup90 PRIVATE popup90_core CLI11::CLI11)
+target_compile_options(popup90 PRIVATE -Wall -Wextra)

@@ -49,3 +49,6 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
   set_tests_properties(e2e.${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${name})
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${name})
 endforeach()
+
+# The layering of generator/ (tests/layers.cmake): no include from a lower layer into a higher one.
+add_test(NAME lint.layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "popup90/design.hpp"
-#include "popup90/process.hpp"
-#include "popup90/profiles.hpp"
+#include "popup90/base/process.hpp"
+#include "popup90/model/design.hpp"
+#include "popup90/model/profiles.hpp"
 
 namespace popup90::cli {
 

@@ -5,12 +5,13 @@
 #include <functional>
 
 #include "commands.hpp"
-#include "popup90/constraints.hpp"
-#include "popup90/design_edit.hpp"
-#include "popup90/error.hpp"
-#include "popup90/files.hpp"
-#include "popup90/mesh.hpp"
-#include "popup90/target_mesh.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/geom/mesh.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design_edit.hpp"
+#include "popup90/model/design_json.hpp"
+#include "popup90/model/target_mesh.hpp"
 
 namespace fs = std::filesystem;
 

@@ -11,13 +11,14 @@
 
 #include "commands.hpp"
 #include "options.hpp"
-#include "popup90/cleanup.hpp"
-#include "popup90/constraints.hpp"
-#include "popup90/error.hpp"
-#include "popup90/files.hpp"
-#include "popup90/pipeline.hpp"
-#include "popup90/profiles.hpp"
-#include "popup90/prototype_layout.hpp"
+#include "popup90/base/cleanup.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design_json.hpp"
+#include "popup90/model/profiles.hpp"
+#include "popup90/model/prototype_layout.hpp"
+#include "popup90/pipeline/pipeline.hpp"
 
 namespace fs = std::filesystem;
 using namespace popup90;

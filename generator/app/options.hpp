@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "popup90/error.hpp"
+#include "popup90/base/error.hpp"
 
 namespace popup90::cli {
 

@@ -3,10 +3,10 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "popup90/calibration.hpp"
-#include "popup90/error.hpp"
-#include "popup90/pipeline.hpp"
-#include "popup90/profiles.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/profiles.hpp"
+#include "popup90/pipeline/calibrate.hpp"
+#include "popup90/pipeline/pipeline.hpp"
 
 namespace popup90::cli {
 

@@ -12,11 +12,11 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "popup90/error.hpp"
-#include "popup90/files.hpp"
-#include "popup90/output_set.hpp"
-#include "popup90/pipeline.hpp"
-#include "popup90/profiles.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/base/output_set.hpp"
+#include "popup90/model/profiles.hpp"
+#include "popup90/pipeline/pipeline.hpp"
 
 namespace fs = std::filesystem;
 

@@ -11,11 +11,12 @@
 
 #include <sys/wait.h>
 
-#include "popup90/constraints.hpp"
-#include "popup90/files.hpp"
-#include "popup90/mesh.hpp"
-#include "popup90/openscad_runner.hpp"
-#include "popup90/pipeline.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/geom/mesh.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design_json.hpp"
+#include "popup90/pipeline/pipeline.hpp"
+#include "popup90/scad/openscad_runner.hpp"
 
 namespace popup90::test {
 

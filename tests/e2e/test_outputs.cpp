@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
-#include "popup90/slicer.hpp"
+#include "popup90/products/slicer.hpp"
 
 using namespace popup90;
 using namespace popup90::test;

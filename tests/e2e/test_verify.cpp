@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
-#include "popup90/fold_check.hpp"
+#include "popup90/verify/fold_check.hpp"
 
 using namespace popup90;
 using namespace popup90::test;

@@ -3,10 +3,11 @@
 #include <cstdint>
 #include <string>
 
-#include "popup90/constraints.hpp"
-#include "popup90/design.hpp"
-#include "popup90/error.hpp"
-#include "popup90/kinematics.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design.hpp"
+#include "popup90/model/design_json.hpp"
+#include "popup90/model/kinematics.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

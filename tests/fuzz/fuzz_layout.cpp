@@ -1,7 +1,7 @@
 // Fuzz target: the prototype's LAYOUT.txt -> import_prototype_layout.
 #include "fuzz_util.hpp"
-#include "popup90/error.hpp"
-#include "popup90/prototype_layout.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/prototype_layout.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = popup90::fuzz::write_temp(data, size, ".txt");

@@ -1,8 +1,8 @@
 // Fuzz target: an OFF file as a design's target -> load_target (CGAL's reader, closedness and
 // self-intersection checks, repairs, placement).
 #include "fuzz_util.hpp"
-#include "popup90/error.hpp"
-#include "popup90/target_mesh.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/target_mesh.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = popup90::fuzz::write_temp(data, size, ".off");

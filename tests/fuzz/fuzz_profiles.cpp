@@ -4,8 +4,8 @@
 #include <string>
 
 #include "fuzz_util.hpp"
-#include "popup90/error.hpp"
-#include "popup90/profiles.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/profiles.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

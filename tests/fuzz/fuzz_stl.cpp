@@ -1,7 +1,7 @@
 // Fuzz target: STL bytes (binary or ASCII) -> read_stl -> the checks every output passes.
 #include "fuzz_util.hpp"
-#include "popup90/error.hpp"
-#include "popup90/mesh.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/geom/mesh.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = popup90::fuzz::write_temp(data, size, ".stl");

@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "../e2e/checks.hpp"
-#include "popup90/constraints.hpp"
-#include "popup90/files.hpp"
-#include "popup90/kinematics.hpp"
-#include "popup90/prototype_layout.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/kinematics.hpp"
+#include "popup90/model/prototype_layout.hpp"
 
 using namespace popup90;
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "popup90/design.hpp"
+#include "popup90/model/design.hpp"
 
 namespace popup90::test {
 

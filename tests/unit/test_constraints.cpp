@@ -1,8 +1,8 @@
 #include <doctest/doctest.h>
 
 #include "helpers.hpp"
-#include "popup90/constraints.hpp"
-#include "popup90/design.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design.hpp"
 
 using namespace popup90;
 using test::make_design;

@@ -3,9 +3,9 @@
 #include <cstdio>
 
 #include "helpers.hpp"
-#include "popup90/builder.hpp"
-#include "popup90/csg.hpp"
-#include "popup90/mesh.hpp"
+#include "popup90/build/builder.hpp"
+#include "popup90/csg/csg.hpp"
+#include "popup90/geom/mesh.hpp"
 
 using namespace popup90;
 

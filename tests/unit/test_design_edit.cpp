@@ -5,10 +5,11 @@
 #include <filesystem>
 
 #include "helpers.hpp"
-#include "popup90/constraints.hpp"
-#include "popup90/design_edit.hpp"
-#include "popup90/error.hpp"
-#include "popup90/files.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design_edit.hpp"
+#include "popup90/model/design_json.hpp"
 
 using namespace popup90;
 using namespace popup90::test;

@@ -2,8 +2,9 @@
 
 #include <string>
 
-#include "popup90/design.hpp"
-#include "popup90/error.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/design.hpp"
+#include "popup90/model/design_json.hpp"
 
 using namespace popup90;
 

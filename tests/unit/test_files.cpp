@@ -7,10 +7,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "popup90/error.hpp"
-#include "popup90/files.hpp"
-#include "popup90/json_reader.hpp"
-#include "popup90/output_set.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/base/json_reader.hpp"
+#include "popup90/base/output_set.hpp"
 
 using namespace popup90;
 namespace fs = std::filesystem;

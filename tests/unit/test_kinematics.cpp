@@ -1,7 +1,7 @@
 #include <doctest/doctest.h>
 
 #include "helpers.hpp"
-#include "popup90/kinematics.hpp"
+#include "popup90/model/kinematics.hpp"
 
 using namespace popup90;
 using popup90::test::make_design;

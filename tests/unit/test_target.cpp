@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "helpers.hpp"
-#include "popup90/error.hpp"
-#include "popup90/target_mesh.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/target_mesh.hpp"
 
 using namespace popup90;
 

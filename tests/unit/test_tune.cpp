@@ -6,10 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "popup90/calibration.hpp"
-#include "popup90/error.hpp"
-#include "popup90/files.hpp"
-#include "popup90/profiles.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/model/profiles.hpp"
+#include "popup90/pipeline/calibrate.hpp"
+#include "popup90/scad/calibration_scad.hpp"
 
 using namespace popup90;
 namespace fs = std::filesystem;

@@ -1,0 +1,31 @@
+// The target model: read through CGAL, checked, placed in the popped-up frame, written beside
+// the .scad so an output folder is self-contained.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "popup90/geom/mesh.hpp"
+#include "popup90/model/design.hpp"
+
+namespace popup90 {
+
+struct TargetInfo {
+  std::string path;  // resolved file
+  size_t triangles = 0;
+  std::vector<std::string> repairs;  // what was repaired (safe repairs only)
+  Box3 bbox;                         // placed, mm
+  double volume = 0;                 // placed, mm³
+};
+
+// Targets above this many triangles are refused: bunny00 (75k) peaks at ~0.2 GiB, and memory
+// grows with the mesh, so 300k stays within the 1 GiB the benchmark allows.
+constexpr size_t kMaxTargetTriangles = 300000;
+
+// Reads STL (ASCII/binary), OFF, OBJ or PLY, resolved relative to the design file; applies
+// scale, up and translate (SPEC §2). Throws Error saying what is wrong and how much (boundary
+// edges, self-intersecting face pairs, ...) when the mesh does not bound a volume.
+Mesh load_target(const Design& d, TargetInfo* info = nullptr);
+// The same without requiring the target to meet the base box (popup90 init fits a base to it).
+Mesh read_target(const Design& d, TargetInfo* info = nullptr);
+
+}  // namespace popup90

@@ -1,0 +1,113 @@
+// The one pipeline: design file -> checked design -> CSG program -> .scad -> openscad -> STL.
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "popup90/base/process.hpp"
+#include "popup90/csg/csg.hpp"
+#include "popup90/geom/mesh.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design.hpp"
+#include "popup90/model/kinematics.hpp"
+#include "popup90/model/profiles.hpp"
+#include "popup90/model/target_mesh.hpp"
+#include "popup90/native/native_engine.hpp"
+#include "popup90/verify/fold_check.hpp"
+#include "popup90/verify/printability.hpp"
+
+namespace popup90 {
+
+// A design with its derived geometry. `overrides` ("T" -> 3.0, ...) replace print parameters,
+// as openscad's -D would.
+struct Prepared {
+  Design design;
+  Kinematics kin;
+  std::optional<Mesh> target;  // placed, cleaned target mesh
+  TargetInfo target_info;
+  std::vector<Violation> violations;
+  csg::Program program;
+  double min_length = 0;                 // shortest patch / free length (T must not exceed it)
+  std::shared_ptr<NativeEngine> engine;  // took the builder's decisions; reused by native renders
+};
+enum class Upto { checks, program };
+// Loads the design and its target and checks the constraints; with Upto::program also builds the
+// CSG program (the generator's decisions). `progress`: a status line on stderr while the geometry
+// is built (only where stderr is a terminal).
+Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {},
+                 bool progress = false, Upto upto = Upto::program);
+// Builds p.program (what prepare does with Upto::program).
+void build(Prepared& p, bool progress = false);
+
+struct GenerateOptions {
+  std::string out_dir;
+  bool standalone = false;
+  bool force = false;             // overwrite a .scad (or popup90.scad, NAME.json) the user edited or owns
+  std::vector<Profile> profiles;  // the saved profiles, offered as Customizer parameter sets
+};
+struct Generated {
+  std::string scad;                // OUT/NAME.scad
+  std::vector<std::string> files;  // every file written (created or changed; unchanged ones are left alone)
+};
+// Writes OUT/NAME.scad (and OUT/popup90.scad unless standalone, OUT/NAME.target.stl for a
+// target) and OUT/NAME.json, the Customizer's parameter sets: "design" (the design's print
+// parameters) and every profile. All of them or none (output_set.hpp): a file popup90 must not
+// replace (edited, not its own, the input design) is refused before anything is written.
+Generated generate(const Prepared& p, const GenerateOptions& o);
+
+// What `popup90 verify` (and render --verify) measures.
+struct Verification {
+  FoldCheck fold;
+  Printability print;
+  bool ok() const { return fold.ok() && print.ok(); }
+};
+
+struct RenderOptions {
+  std::string stl_path;
+  std::string engine = "openscad";  // openscad | native
+  std::string openscad;             // explicit binary, or "" for PATH
+  std::string part = "print";
+  double theta = 90;
+  std::vector<std::string> defines;  // passed to openscad as -D; print parameters among them must
+                                     // also be given to prepare(), whose geometry the native engine renders
+  bool standalone = false;
+  bool force = false;
+  std::vector<Profile> profiles;  // as GenerateOptions::profiles
+  bool progress = true;
+  bool verify = false;                   // print part: run the fold check into the report
+  bool slice = false;                    // print part: slice with prusa-slicer (NAME.gcode) into the report
+  bool previews = false;                 // print part: NAME.folded.png, NAME.135.png, NAME.print.png (openscad)
+  int frames = 0;                        // with previews: NAME.fold_000.png ... (that many, 180° to 90°)
+  double timeout = kDefaultToolTimeout;  // seconds each external tool may run (0: no limit)
+};
+struct RenderResult {
+  std::string engine;
+  std::string scad_path;
+  std::string svg_path;                      // the flat pattern (print part)
+  std::string threemf_path, report_path;     // NAME.3mf, NAME.report.md (and .json) beside the STL
+  std::optional<Verification> verification;  // with verify
+  std::vector<std::string> slicer_problems;  // with slice: what the slicer complained about
+  std::vector<std::string> pngs;             // with previews
+  std::string openscad_version;
+  double seconds = 0;  // the engine's time
+  MeshReport report;
+  std::vector<std::string> files;  // every file written
+};
+// Generates the .scad beside the STL, renders it, validates the mesh (print part: closed,
+// manifold, one component, bed at z = 0; from openscad also the same solid as the native engine
+// makes, folded: the same extent as the posed patch bodies) and writes it as binary STL with the
+// products. All outputs or none: on any failure or refusal the earlier outputs stay as they were.
+RenderResult render(const Prepared& p, const RenderOptions& o);
+// Throws on options render() would refuse (call it before the expensive prepare()).
+void check_options(const RenderOptions& o);
+
+// `popup90 verify`: the fold check (fold_check.hpp) on the patch bodies the native engine
+// evaluates, and the printability of the print it renders (printability.hpp).
+FoldCheck fold_check(const Prepared& p, const FoldCheckOptions& o = {});
+Verification verify(const Prepared& p, const FoldCheckOptions& o = {});
+
+// Parses "NAME=VALUE" -D definitions: print parameters go to `overrides`, all are passed on.
+void parse_define(const std::string& def, std::map<std::string, double>& overrides);
+
+}  // namespace popup90

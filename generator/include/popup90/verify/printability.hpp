@@ -1,0 +1,34 @@
+// Printability of the flat print, measured on the mesh as stored: every hinge web is T_f thick
+// and at least a nozzle long, no material strip between cut-outs is thinner than the nozzle,
+// the print fits the bed and is one closed manifold.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "popup90/geom/mesh.hpp"
+#include "popup90/model/kinematics.hpp"
+
+namespace popup90 {
+
+struct HingeMeasure {
+  std::string name;      // "the concave fold of the vertical patch of component 3"
+  double y = 0;          // flat y' of the gap centre where it was measured
+  double length = 0;     // mm of web along x (all pieces)
+  double shortest = 0;   // shortest piece, mm
+  double thickness = 0;  // measured web thickness (mm), mean over the samples
+  int pieces = 0;
+};
+
+struct Printability {
+  std::vector<HingeMeasure> hinges;
+  double sliver_area = 0;  // mm² of strips narrower than the nozzle (top view)
+  int corner_tips = 0;     // acute corners whose points are thinner than the nozzle (not refused)
+  double corner_tip_area = 0;
+  std::vector<std::string> problems;  // empty: printable
+  bool ok() const { return problems.empty(); }
+};
+
+// `print`: the stored print mesh (bed at z = 0).
+Printability check_printability(const Kinematics& k, const PrintParams& p, const Mesh& print);
+
+}  // namespace popup90

@@ -1,0 +1,102 @@
+#include "popup90/geom/projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include <polyclipping/clipper.hpp>
+
+namespace popup90 {
+
+namespace {
+uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+}  // namespace
+
+std::vector<Ring> project_up(const Mesh& m, double clean) {
+  // The upward-facing triangles form surface patches; the winding number of a patch's projected
+  // boundary at a point counts the sheets above it (all positive), so the non-zero union of the
+  // boundary loops is the shadow. Far fewer edges for Clipper than one path per triangle.
+  std::unordered_map<uint64_t, int> edges;  // directed boundary edges, multiplicity
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &d = m.vertices[t[2]];
+    if ((b.x - a.x) * (d.y - a.y) - (d.x - a.x) * (b.y - a.y) <= 0) continue;  // faces down or sideways
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t u = t[i], v = t[(i + 1) % 3];
+      if (u == v) continue;
+      auto rev = edges.find(key(v, u));
+      if (rev != edges.end() && rev->second > 0) {
+        if (--rev->second == 0) edges.erase(rev);  // shared by two up-facing triangles: inside
+      } else {
+        ++edges[key(u, v)];
+      }
+    }
+  }
+  std::unordered_multimap<uint32_t, uint32_t> out_of;  // vertex -> end of a boundary edge from it
+  for (const auto& [k, n] : edges)
+    for (int i = 0; i < n; ++i) out_of.emplace(uint32_t(k >> 32), uint32_t(k & 0xffffffffu));
+  ClipperLib::Clipper c;
+  auto grid = [&](uint32_t v) {
+    return ClipperLib::IntPoint(std::llround(m.vertices[v].x * kClipperUnitsPerMm),
+                                std::llround(m.vertices[v].y * kClipperUnitsPerMm));
+  };
+  // Every vertex has as many boundary edges in as out: walking from any edge returns to its start.
+  while (!out_of.empty()) {
+    auto it = out_of.begin();
+    const uint32_t start = it->first;
+    ClipperLib::Path loop{grid(start)};
+    uint32_t at = it->second;
+    out_of.erase(it);
+    while (at != start) {
+      loop.push_back(grid(at));
+      auto nx = out_of.find(at);
+      if (nx == out_of.end()) break;  // not closed (an open mesh): keep what was walked
+      at = nx->second;
+      out_of.erase(nx);
+    }
+    if (loop.size() >= 3) c.AddPath(loop, ClipperLib::ptSubject, true);
+  }
+  ClipperLib::Paths out;
+  c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  if (clean > 0) ClipperLib::CleanPolygons(out, clean * kClipperUnitsPerMm);
+  std::vector<Ring> rings;
+  for (const auto& p : out) {
+    Ring r;
+    for (const auto& q : p) r.push_back({q.X / kClipperUnitsPerMm, q.Y / kClipperUnitsPerMm});
+    rings.push_back(std::move(r));
+  }
+  return rings;
+}
+
+std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
+                                                        double y1) {
+  auto pt = [](double x, double y) {
+    return ClipperLib::IntPoint(std::llround(x * kClipperUnitsPerMm), std::llround(y * kClipperUnitsPerMm));
+  };
+  ClipperLib::Clipper c;
+  for (const Ring& r : rings) {
+    ClipperLib::Path p;
+    for (const auto& q : r) p.push_back(pt(q[0], q[1]));
+    c.AddPath(p, ClipperLib::ptSubject, true);
+  }
+  c.AddPath({pt(x0, y0), pt(x1, y0), pt(x1, y1), pt(x0, y1)}, ClipperLib::ptClip, true);
+  ClipperLib::Paths in;
+  c.Execute(ClipperLib::ctIntersection, in, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  std::vector<std::pair<double, double>> iv;
+  for (const auto& p : in) {
+    if (p.empty() || !ClipperLib::Orientation(p)) continue;
+    ClipperLib::cInt lo = p[0].X, hi = p[0].X;
+    for (const auto& q : p) lo = std::min(lo, q.X), hi = std::max(hi, q.X);
+    iv.emplace_back(lo / kClipperUnitsPerMm, hi / kClipperUnitsPerMm);
+  }
+  std::sort(iv.begin(), iv.end());
+  std::vector<std::pair<double, double>> out;
+  for (const auto& i : iv) {
+    if (!out.empty() && i.first <= out.back().second + 1e-9)
+      out.back().second = std::max(out.back().second, i.second);
+    else
+      out.push_back(i);
+  }
+  return out;
+}
+
+}  // namespace popup90

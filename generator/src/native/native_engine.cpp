@@ -1,0 +1,575 @@
+// CGAL translation unit #2 (exact kernel): the native evaluation of the CSG tree. Booleans are
+// corefinements of closed meshes with exact constructions, so coplanar faces and touching hinge
+// webs are resolved exactly; coordinates are rounded to double only when a mesh leaves.
+#include "popup90/native/native_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/transform.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+#include <polyclipping/clipper.hpp>
+
+#include "popup90/base/error.hpp"
+#include "popup90/geom/projection.hpp"
+
+namespace popup90 {
+
+namespace {
+using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+using P3 = EK::Point_3;
+using ESM = CGAL::Surface_mesh<P3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Poly2 = std::vector<std::array<double, 2>>;
+constexpr double kClip = kClipperUnitsPerMm;
+}  // namespace
+
+struct Solid::Impl {
+  ESM m;
+};
+
+Solid::Solid() : p_(std::make_shared<Impl>()) {}
+Solid::Solid(std::shared_ptr<const Impl> p) : p_(std::move(p)) {}
+bool Solid::empty() const { return p_->m.number_of_faces() == 0; }
+size_t Solid::triangles() const { return p_->m.number_of_faces(); }
+
+namespace {
+
+Solid wrap(ESM&& m) {
+  auto p = std::make_shared<Solid::Impl>();
+  p->m = std::move(m);
+  return Solid(p);
+}
+
+// Extrudes a simple polygon: pts are (u, v) pairs mapped by `to3(u, v, w)`, w in [w0, w1].
+template <class F>
+ESM prism(Poly2 pts, double w0, double w1, F to3) {
+  // Consecutive duplicates (e.g. a web without lip ending where the body ends) would be degenerate.
+  Poly2 clean;
+  for (const auto& q : pts)
+    if (clean.empty() || q != clean.back()) clean.push_back(q);
+  while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
+  pts = std::move(clean);
+  ESM m;
+  const size_t n = pts.size();
+  std::vector<ESM::Vertex_index> lo(n), hi(n);
+  for (size_t i = 0; i < n; ++i) {
+    lo[i] = m.add_vertex(to3(pts[i][0], pts[i][1], w0));
+    hi[i] = m.add_vertex(to3(pts[i][0], pts[i][1], w1));
+  }
+  std::vector<ESM::Vertex_index> cap_lo(lo.rbegin(), lo.rend());
+  m.add_face(cap_lo);
+  m.add_face(hi);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    m.add_face(lo[i], lo[j], hi[j], hi[i]);
+  }
+  PMP::triangulate_faces(m);
+  if (PMP::volume(m) < 0) PMP::reverse_face_orientations(m);
+  return m;
+}
+
+ESM box_mesh(double x0, double x1, double y0, double y1, double z0, double z1) {
+  const Poly2 rect{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  return prism(rect, z0, z1, [](double u, double v, double w) { return P3(u, v, w); });
+}
+
+ClipperLib::Path to_path(const Poly2& p) {
+  ClipperLib::Path r;
+  for (const auto& q : p) r.emplace_back(std::llround(q[0] * kClip), std::llround(q[1] * kClip));
+  return r;
+}
+Poly2 from_path(const ClipperLib::Path& p) {
+  Poly2 r;
+  for (const auto& q : p) r.push_back({q.X / kClip, q.Y / kClip});
+  return r;
+}
+
+// In double: an exact sum would force the exact value of every constructed point.
+double volume_of(const ESM& m) {
+  double v = 0;
+  for (auto f : m.faces()) {
+    std::array<Vec3, 3> q;
+    int k = 0;
+    for (auto u : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      const P3& p = m.point(u);
+      q[k++] = Vec3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    }
+    v += glm::dot(q[0], glm::cross(q[1], q[2])) / 6.0;
+  }
+  return v;
+}
+
+Box3 bbox_of(const ESM& m) {
+  if (m.number_of_faces() == 0) return {};
+  const CGAL::Bbox_3 b = PMP::bbox(m);
+  return {{b.xmin(), b.ymin(), b.zmin()}, {b.xmax(), b.ymax(), b.zmax()}};
+}
+
+}  // namespace
+
+namespace {
+// A coordinate as a double, the same whatever was evaluated before: a lazy number's own double
+// is the middle of its interval, which narrows once its exact value is computed. A point
+// interval is the exact value already (corners, input vertices); others are rounded from it.
+double rounded(const EK::FT& v) {
+  const auto& a = v.approx();
+  return a.inf() == a.sup() ? a.inf() : CGAL::to_double(v.exact());
+}
+}  // namespace
+
+Mesh Solid::mesh() const {
+  Mesh out;
+  std::unordered_map<uint32_t, uint32_t> idx;
+  const ESM& m = p_->m;
+  for (auto v : m.vertices()) {
+    const P3& p = m.point(v);
+    idx[v.idx()] = static_cast<uint32_t>(out.vertices.size());
+    out.vertices.push_back({rounded(p.x()), rounded(p.y()), rounded(p.z())});
+  }
+  for (auto f : m.faces()) {
+    std::array<uint32_t, 3> t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = idx[v.idx()];
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
+Box3 Solid::bbox() const { return bbox_of(p_->m); }
+double Solid::volume() const { return volume_of(p_->m); }
+
+std::vector<Solid> Solid::components() const {
+  const ESM& m = p_->m;
+  ESM& mm = const_cast<ESM&>(m);  // a temporary property map, removed again below
+  auto fcc = mm.add_property_map<ESM::Face_index, std::size_t>("f:cc", 0).first;
+  const size_t n = PMP::connected_components(mm, fcc);
+  std::vector<ESM> parts(n);
+  std::vector<std::unordered_map<uint32_t, ESM::Vertex_index>> maps(n);
+  for (auto f : m.faces()) {
+    const size_t c = fcc[f];
+    std::vector<ESM::Vertex_index> vs;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      auto [it, fresh] = maps[c].emplace(v.idx(), ESM::Vertex_index());
+      if (fresh) it->second = parts[c].add_vertex(m.point(v));
+      vs.push_back(it->second);
+    }
+    parts[c].add_face(vs);
+  }
+  mm.remove_property_map(fcc);
+  std::vector<Solid> out;
+  for (auto& p : parts) out.push_back(wrap(std::move(p)));
+  return out;
+}
+
+namespace {
+enum class Bool { unite, intersect, subtract };
+
+ESM boolean(const ESM& a, const ESM& b, Bool op) {
+  if (op == Bool::unite) {
+    if (a.number_of_faces() == 0) return b;
+    if (b.number_of_faces() == 0) return a;
+  } else if (op == Bool::intersect) {
+    if (a.number_of_faces() == 0 || b.number_of_faces() == 0) return ESM();
+  } else if (a.number_of_faces() == 0 || b.number_of_faces() == 0) {
+    return a;
+  }
+  // Disjoint bounding boxes decide without corefinement.
+  const CGAL::Bbox_3 ba = PMP::bbox(a), bb = PMP::bbox(b);
+  if (!CGAL::do_overlap(ba, bb)) {
+    if (op == Bool::intersect) return ESM();
+    if (op == Bool::subtract) return a;
+    ESM both = a;  // apart: the union is both meshes side by side
+    both.join(b);
+    return both;
+  }
+  ESM A = a, B = b, out;
+  bool ok = false;
+  switch (op) {
+    case Bool::unite:
+      ok = PMP::corefine_and_compute_union(A, B, out);
+      break;
+    case Bool::intersect:
+      ok = PMP::corefine_and_compute_intersection(A, B, out);
+      break;
+    case Bool::subtract:
+      ok = PMP::corefine_and_compute_difference(A, B, out);
+      break;
+  }
+  if (!ok) throw Error("native engine: a boolean produced a non-manifold result");
+  return out;
+}
+
+// A − (B1 ∪ … ∪ Bn): many cuts are united first (balanced; apart ones are only joined) and
+// subtracted in one corefinement. One at a time, every cut re-triangulates the faces it crosses
+// together with all earlier cuts' edges: quadratic, and the exact numbers it leaves in the kept
+// points piled up to 15 GB on 500 components (now 0.14 GB). Cuts that touch face to face can make
+// the union non-manifold: then one at a time after all.
+ESM subtract_all(const ESM& a, std::vector<const ESM*> cuts) {
+  std::erase_if(cuts, [](const ESM* m) { return m->number_of_faces() == 0; });
+  if (cuts.empty()) return a;
+  // A few cuts, or cuts that all overlap each other (the blocks of a sweep), go faster one at a
+  // time: their union would be corefinements of its own.
+  size_t overlaps = 0;
+  if (cuts.size() >= 8) {
+    std::vector<CGAL::Bbox_3> boxes;
+    for (const ESM* m : cuts) boxes.push_back(PMP::bbox(*m));
+    for (size_t i = 0; i < boxes.size() && overlaps <= 2 * cuts.size(); ++i)
+      for (size_t j = i + 1; j < boxes.size(); ++j) overlaps += CGAL::do_overlap(boxes[i], boxes[j]);
+  }
+  if (cuts.size() >= 8 && overlaps <= 2 * cuts.size()) {  // sparse: each meets a couple of others
+    try {
+      std::vector<ESM> level;
+      for (const ESM* m : cuts) level.push_back(*m);
+      while (level.size() > 1) {
+        std::vector<ESM> next;
+        for (size_t i = 0; i + 1 < level.size(); i += 2) next.push_back(boolean(level[i], level[i + 1], Bool::unite));
+        if (level.size() % 2) next.push_back(std::move(level.back()));
+        level = std::move(next);
+      }
+      return boolean(a, level[0], Bool::subtract);
+    } catch (const Error&) {}
+  }
+  ESM r = a;
+  for (const ESM* m : cuts) r = boolean(r, *m, Bool::subtract);
+  return r;
+}
+
+}  // namespace
+
+struct NativeEngine::State {
+  const csg::Program* prog;
+  PrintParams params;
+  ESM target;
+  bool has_target = false;
+  std::map<std::string, Solid> modules;
+  std::map<const csg::Node*, std::pair<csg::NodeP, Solid>> cache;  // holds the node: its address stays unique
+  std::map<std::pair<double, double>, ESM> crops;                  // x range -> target within it
+
+  // The target cut to an x range around `b` (all of it when the range is most of it). Every
+  // region a patch meets the target in lies within its component's x range, so X ∩ target =
+  // X ∩ crop exactly, and one crop serves all of a component's patches and sweeps. Crops are cut
+  // from the smallest crop that holds them (see plan_crops), not from the whole target.
+  using Range = std::pair<double, double>;
+  static Range range_of(double xmin, double xmax) {
+    // Margins off the 1/4096 mm design grid, so crop planes meet no design face.
+    return {std::floor(xmin) - 1 - 1.0 / 1024, std::ceil(xmax) + 1 + 1.0 / 1024};
+  }
+  bool worth_cropping(const Range& r, const Range& within) const {
+    return r.second - r.first < 0.6 * (within.second - within.first);
+  }
+  Range target_range() const {
+    const CGAL::Bbox_3 t = PMP::bbox(target);
+    return {t.xmin(), t.xmax()};
+  }
+  const ESM& crop(const Range& r) {
+    if (auto it = crops.find(r); it != crops.end()) return it->second;
+    const ESM* src = &target;
+    double best = 1e300;
+    for (const auto& [k, m] : crops)
+      if (k.first <= r.first && k.second >= r.second && k.second - k.first < best) src = &m, best = k.second - k.first;
+    if (src->number_of_faces() == 0) return crops[r] = ESM();  // no target there
+    const CGAL::Bbox_3 t = PMP::bbox(*src);
+    ESM m = boolean(*src, box_mesh(r.first, r.second, t.ymin() - 1, t.ymax() + 1, t.zmin() - 1, t.zmax() + 1),
+                    Bool::intersect);
+    return crops[r] = std::move(m);
+  }
+  const ESM& target_around(const CGAL::Bbox_3& b) {
+    const Range r = range_of(b.xmin(), b.xmax());
+    return worth_cropping(r, target_range()) ? crop(r) : target;
+  }
+  // Nested crops for the x ranges to come: halves, quarters, ... of them, each cut from its parent.
+  void plan_crops(std::vector<Range> rs, const Range& parent) {
+    if (rs.size() < 2) return;
+    Range all{1e300, -1e300};
+    for (const auto& r : rs) all = {std::min(all.first, r.first), std::max(all.second, r.second)};
+    Range here = parent;
+    if (worth_cropping(all, parent)) crop(all), here = all;
+    std::sort(rs.begin(), rs.end());
+    const auto mid = rs.begin() + rs.size() / 2;
+    plan_crops({rs.begin(), mid}, here);
+    plan_crops({mid, rs.end()}, here);
+  }
+};
+
+NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target)
+    : st_(new State{&prog, params, {}, target != nullptr, {}, {}, {}}) {
+  if (target) {
+    std::vector<ESM::Vertex_index> vs;
+    for (const auto& v : target->vertices) vs.push_back(st_->target.add_vertex(P3(v.x, v.y, v.z)));
+    for (const auto& t : target->triangles) st_->target.add_face(vs[t[0]], vs[t[1]], vs[t[2]]);
+  }
+}
+NativeEngine::~NativeEngine() = default;
+void NativeEngine::rebind(const csg::Program& prog) { st_->prog = &prog; }
+
+namespace {
+// Exact pose: flat <-> 90°. All arithmetic on exact numbers, so to_flat(to_folded(p)) == p and
+// the same 90° point reached through two patches lands on the same flat point.
+EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_folded) {
+  using FT = EK::FT;
+  const FT ox(o.x), oy(o.y), oz(o.z);
+  const EK::Vector_3 pivot(ox, oy, oz), flat(ox, oy + oz, FT(0));  // M_180(o)
+  if (kind == PatchKind::horizontal)
+    return EK::Aff_transformation_3(CGAL::TRANSLATION, to_folded ? pivot - flat : flat - pivot);
+  // to_folded: p90 = o + R (p - flat), R: (y, z) -> (-z, y); to_flat: p = flat + R^-1 (p90 - o).
+  const int s = to_folded ? 1 : -1;
+  const EK::Aff_transformation_3 R(1, 0, 0, 0, 0, -s, 0, s, 0);
+  const EK::Aff_transformation_3 from(CGAL::TRANSLATION, to_folded ? -flat : -pivot);
+  const EK::Aff_transformation_3 to(CGAL::TRANSLATION, to_folded ? pivot : flat);
+  return to * R * from;
+}
+}  // namespace
+
+Solid NativeEngine::unite(const Solid& a, const Solid& b) const {
+  return wrap(boolean(a.impl().m, b.impl().m, Bool::unite));
+}
+Solid NativeEngine::intersect(const Solid& a, const Solid& b) const {
+  return wrap(boolean(a.impl().m, b.impl().m, Bool::intersect));
+}
+Solid NativeEngine::subtract(const Solid& a, const Solid& b) const {
+  return wrap(boolean(a.impl().m, b.impl().m, Bool::subtract));
+}
+Solid NativeEngine::box(const Box3& b) const {
+  return wrap(box_mesh(b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z));
+}
+
+// The 2D outline of an outline cut: projection of its solids, offset by g (miter, as OpenSCAD's
+// offset(delta)), with its fill polygons, within the band.
+ClipperLib::Paths NativeEngine::outline_rings(const csg::Node& n) {
+  const PrintParams& p = st_->params;
+  ClipperLib::Clipper proj;
+  for (const auto& k : n.kids)
+    for (const Ring& ring : project_up(eval(k).mesh())) proj.AddPath(to_path(ring), ClipperLib::ptSubject, true);
+  ClipperLib::Paths outline, grown, kept;
+  proj.Execute(ClipperLib::ctUnion, outline, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
+  off.AddPaths(outline, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  off.Execute(grown, p.g * kClip);
+  for (const auto& f : n.fill) grown.push_back(to_path(f));
+  ClipperLib::Clipper band;
+  band.AddPaths(grown, ClipperLib::ptSubject, true);
+  band.AddPath(to_path({{n.cut.x0.eval(p), n.cut.y0.eval(p)},
+                        {n.cut.x1.eval(p), n.cut.y0.eval(p)},
+                        {n.cut.x1.eval(p), n.cut.y1.eval(p)},
+                        {n.cut.x0.eval(p), n.cut.y1.eval(p)}}),
+               ClipperLib::ptClip, true);
+  band.Execute(ClipperLib::ctIntersection, kept, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  ClipperLib::CleanPolygons(kept, 10);
+  return kept;
+}
+
+std::vector<std::vector<std::array<double, 2>>> NativeEngine::outline_holes(const csg::NodeP& n) {
+  std::vector<Poly2> out;
+  for (auto p : outline_rings(*n)) {
+    if (ClipperLib::Orientation(p)) continue;
+    // Grown by 0.02 mm into the ring (which is cut anyway): another engine's offset of the same
+    // outline differs by its rounding, and must not leave a sliver of the hole uncovered.
+    ClipperLib::ReversePath(p);
+    ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
+    off.AddPath(p, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    ClipperLib::Paths grown;
+    off.Execute(grown, 0.02 * kClip);
+    for (const auto& g : grown) out.push_back(from_path(g));
+  }
+  return out;
+}
+
+Solid NativeEngine::eval(const csg::NodeP& np) {
+  using Op = csg::Node::Op;
+  const csg::Node& n = *np;
+  if (n.op == Op::call) {
+    auto it = st_->modules.find(n.name);
+    if (it != st_->modules.end()) return it->second;
+    for (const auto& m : st_->prog->modules)
+      if (m.name == n.name) return st_->modules[n.name] = eval(m.body);
+    throw Error("native engine: no module " + n.name);
+  }
+  if (auto it = st_->cache.find(&n); it != st_->cache.end()) return it->second.second;
+  const PrintParams& p = st_->params;
+  ESM r;
+  switch (n.op) {
+    case Op::intersect:
+      if (st_->has_target &&
+          std::any_of(n.kids.begin(), n.kids.end(), [](const csg::NodeP& k) { return k->op == Op::target; })) {
+        bool first = true;
+        for (const auto& k : n.kids) {
+          if (k->op == Op::target) continue;
+          const ESM& m = eval(k).impl().m;
+          r = first ? m : boolean(r, m, Bool::intersect);
+          first = false;
+        }
+        if (r.number_of_faces() > 0) r = boolean(r, st_->target_around(PMP::bbox(r)), Bool::intersect);
+        break;
+      }
+      [[fallthrough]];
+    case Op::subtract:
+      if (n.kids.size() > 2) {
+        std::vector<Solid> keep;  // owns the meshes while they are subtracted
+        for (const auto& k : n.kids) keep.push_back(eval(k));
+        std::vector<const ESM*> cuts;
+        for (size_t i = 1; i < keep.size(); ++i) cuts.push_back(&keep[i].impl().m);
+        r = subtract_all(keep[0].impl().m, cuts);
+        break;
+      }
+      [[fallthrough]];
+    case Op::unite: {
+      const Bool op = n.op == Op::unite ? Bool::unite : n.op == Op::intersect ? Bool::intersect : Bool::subtract;
+      bool first = true;
+      for (const auto& k : n.kids) {
+        const ESM& m = eval(k).impl().m;
+        r = first ? m : boolean(r, m, op);
+        first = false;
+      }
+      break;
+    }
+    case Op::slab: {
+      const csg::Slab& s = n.slab;
+      const double dir = s.y_far >= s.y_concave ? 1.0 : -1.0;
+      r = prism(csg::slab_profile(s, p), s.x0, s.x1,
+                [&](double u, double v, double w) { return P3(w, s.y_concave + dir * u, -v); });
+      break;
+    }
+    case Op::cut:
+      r = box_mesh(n.cut.x0.eval(p), n.cut.x1.eval(p), n.cut.y0.eval(p), n.cut.y1.eval(p), -p.T - 1, n.top);
+      break;
+    case Op::box:
+      r = box_mesh(n.box.x0.eval(p), n.box.x1.eval(p), n.box.y0.eval(p), n.box.y1.eval(p), n.box.z0.eval(p),
+                   n.box.z1.eval(p));
+      break;
+    case Op::target:
+      if (!st_->has_target) throw Error("native engine: the design has no target");
+      r = st_->target;
+      break;
+    case Op::to_folded:
+    case Op::to_flat:
+      r = eval(n.kids.at(0)).impl().m;
+      PMP::transform(pose_transform(n.kind, n.pivot, n.op == Op::to_folded), r);
+      break;
+    case Op::outline_cut: {
+      for (const auto& ring : outline_rings(n)) {
+        if (!ClipperLib::Orientation(ring) || ring.size() < 3) continue;  // holes are filled
+        const ESM pr =
+            prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
+        r = boolean(r, pr, Bool::unite);
+      }
+      break;
+    }
+    case Op::call:
+      break;  // handled above
+  }
+  const Solid out = wrap(std::move(r));
+  st_->cache[&n] = {np, out};
+  return out;
+}
+
+void NativeEngine::plan_target_crops(const std::vector<std::pair<double, double>>& x_ranges) {
+  if (!st_->has_target) return;
+  std::vector<State::Range> rs;
+  for (const auto& [x0, x1] : x_ranges) rs.push_back(State::range_of(x0, x1));
+  st_->plan_crops(rs, st_->target_range());
+}
+
+Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog->patches.at(i).body); }
+
+namespace {
+// A patch body as (positive part) − cuts.
+void split_body(const csg::NodeP& n, csg::NodeP& pos, std::vector<csg::NodeP>& cuts) {
+  if (n->op == csg::Node::Op::subtract && n->kids.size() > 1) {
+    split_body(n->kids[0], pos, cuts);
+    cuts.insert(cuts.end(), n->kids.begin() + 1, n->kids.end());
+  } else {
+    pos = n;
+  }
+}
+
+// Both patches of a component, united: (A − Ca) ∪ (B − Cb) = (A ∪ B) − Ca − Cb when no cut of one
+// meets the other's positive part (most cuts are shared: the cut-outs of their descendants).
+// Uniting the plain parts first keeps the hinge overlap free of the cut-outs' coincident walls,
+// whose corefinement dominated the print.
+ESM component_body(NativeEngine& e, const csg::PatchSolid& a, const csg::PatchSolid& b) {
+  csg::NodeP pa, pb;
+  std::vector<csg::NodeP> ca, cb;
+  split_body(a.body, pa, ca);
+  split_body(b.body, pb, cb);
+  const Solid A = e.eval(pa), B = e.eval(pb);
+  auto has = [](const std::vector<csg::NodeP>& v, const csg::NodeP& c) {
+    return std::find(v.begin(), v.end(), c) != v.end();
+  };
+  auto apart = [&](const std::vector<csg::NodeP>& cuts, const std::vector<csg::NodeP>& others, const Solid& other) {
+    if (other.empty()) return true;
+    const CGAL::Bbox_3 bo = PMP::bbox(other.impl().m);
+    for (const auto& c : cuts) {
+      if (has(others, c)) continue;
+      const Solid m = e.eval(c);
+      if (!m.empty() && CGAL::do_overlap(PMP::bbox(m.impl().m), bo)) return false;
+    }
+    return true;
+  };
+  if (!apart(ca, cb, B) || !apart(cb, ca, A))
+    return boolean(e.eval(a.body).impl().m, e.eval(b.body).impl().m, Bool::unite);
+  std::vector<Solid> keep;
+  for (const auto& c : ca) keep.push_back(e.eval(c));
+  for (const auto& c : cb)
+    if (!has(ca, c)) keep.push_back(e.eval(c));
+  std::vector<const ESM*> cuts;
+  for (const auto& k : keep) cuts.push_back(&k.impl().m);
+  return subtract_all(boolean(A.impl().m, B.impl().m, Bool::unite), cuts);
+}
+}  // namespace
+
+Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
+  const auto& patches = st_->prog->patches;
+  const size_t n = patches.size();
+  std::vector<ESM> parts;
+  for (size_t i = 0; i < n; ++i) {
+    if (progress) progress(i, n);
+    if (i + 1 < n && patches[i + 1].ref.component == patches[i].ref.component) {
+      parts.push_back(component_body(*this, patches[i], patches[i + 1]));
+      if (progress) progress(++i, n);
+    } else {
+      parts.push_back(eval_patch(i).impl().m);
+    }
+  }
+  if (progress) progress(n, n);
+  // Balanced union: neighbours in the patch order are mostly neighbours on the card, and no
+  // corefinement runs against the whole accumulated print more than log2(n) times.
+  while (parts.size() > 1) {
+    std::vector<ESM> next;
+    for (size_t i = 0; i + 1 < parts.size(); i += 2) next.push_back(boolean(parts[i], parts[i + 1], Bool::unite));
+    if (parts.size() % 2) next.push_back(std::move(parts.back()));
+    parts = std::move(next);
+  }
+  ESM all = parts.empty() ? ESM() : std::move(parts[0]);
+  PMP::transform(EK::Aff_transformation_3(CGAL::TRANSLATION, EK::Vector_3(0, 0, st_->params.T)), all);
+  Mesh out = wrap(ESM(all)).mesh();
+  if (analyze(as_stored(out)).closed_manifold()) return out;
+  // Exact results can hold features far below the float precision of an STL (slivers where the
+  // target grazes a slab plane) that rounding pinches. Collapse such needles and flip such caps,
+  // from the gentlest setting up, keeping a result only if it changes the volume by < 0.01%.
+  const double vol = volume_of(all);
+  const struct {
+    double cap_deg, needle, length;
+  } steps[] = {{179.99, 1e3, 1e-5}, {179.9, 1e3, 1e-4}, {178, 100, 1e-3}};
+  for (const auto& st : steps) {
+    ESM fixed = all;
+    PMP::experimental::remove_almost_degenerate_faces(fixed, std::cos(st.cap_deg * CGAL_PI / 180.0), st.needle,
+                                                      st.length);
+    if (std::abs(volume_of(fixed) - vol) > 1e-4 * std::abs(vol)) continue;
+    Mesh m = wrap(std::move(fixed)).mesh();
+    if (analyze(as_stored(m)).closed_manifold()) return m;
+  }
+  return out;  // the caller reports what is wrong with it
+}
+
+}  // namespace popup90

@@ -1,0 +1,85 @@
+#include "popup90/pipeline/calibrate.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "popup90/base/error.hpp"
+#include "popup90/base/files.hpp"
+#include "popup90/base/output_set.hpp"
+#include "popup90/scad/calibration_scad.hpp"
+#include "popup90/scad/openscad_runner.hpp"
+#include "popup90/scad/previews.hpp"
+#include "popup90/scad/scad_emitter.hpp"
+
+namespace popup90 {
+
+CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
+  check_plate(p);
+  // All outputs or none, every refusal before the render (output_set.hpp).
+  OutputSet out(o.out_dir, {});
+  const bool force = o.force;
+  const auto generated = [force](const std::string& path, const std::string& text) {
+    check_generated_file(path, text, force);
+  };
+  out.plan("popup90.scad", generated);
+  out.plan("calibrate.scad", generated);
+  const PrintParams& f = p.fixed;
+  std::vector<Profile> sets{{"plate", print_values(f)}};
+  sets.insert(sets.end(), o.profiles.begin(), o.profiles.end());
+  const std::string json = out.final_path("calibrate.json");
+  out.plan_merged(
+      "calibrate.json",
+      [=](const std::optional<std::string>& old) {
+        return parameter_sets_text(old, json, sets, {"T", "T_f", "g", "g_f"}, force);
+      },
+      [force](const std::string& path, const std::string& text) { check_parameter_sets_file(path, text, force); });
+  out.plan("calibrate.stl");
+  if (o.slice) out.plan("calibrate.gcode");
+  if (o.preview) out.plan("calibrate.png");
+  Openscad os = find_openscad(o.openscad);  // the CLI: the wasm build has no fonts for the labels
+  os.timeout = o.timeout;
+
+  CalibrateResult r;
+  r.scad = out.final_path("calibrate.scad");
+  r.stl = out.final_path("calibrate.stl");
+  r.openscad_version = os.label();
+  try {
+    write_file_atomic(out.staged("popup90.scad"), scad_library_file());
+    const std::string scad = out.staged("calibrate.scad"), stl = out.staged("calibrate.stl");
+    write_file_atomic(scad, emit_calibration_scad(p));
+    if (o.progress)
+      std::fprintf(stderr, "popup90: rendering %s (%zu pieces) with %s\n", r.scad.c_str(), p.pieces(),
+                   r.openscad_version.c_str());
+    const Mesh mesh =
+        as_stored(render_to_mesh(os, scad, {}, out.scratch("calibrate.openscad.stl"), o.progress, &r.seconds));
+    r.report = analyze(mesh);
+    const auto fail = [&](const std::string& why) { throw Error(r.stl + ": " + why + "; not written"); };
+    if (!r.report.closed_manifold()) fail("the plate is not closed and manifold: " + r.report.summary());
+    if (r.report.components != p.pieces())
+      fail("the plate has " + std::to_string(r.report.components) + " pieces, expected " + std::to_string(p.pieces()));
+    const Box3& b = r.report.bbox;
+    if (std::fabs(b.min.z) > 1e-4) fail("the plate does not sit on the bed (z min = " + fmt_len(b.min.z) + ")");
+    if (b.max.x - b.min.x > f.bed[0] + 1e-6 || b.max.y - b.min.y > f.bed[1] + 1e-6)
+      fail("the plate does not fit the bed");
+    write_stl_binary(stl, mesh);
+    if (o.slice) {
+      if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");
+      r.slice = slice_with_prusa(stl, out.staged("calibrate.gcode"), o.timeout);
+      r.slice->estimate.gcode = out.final_path("calibrate.gcode");
+    }
+    if (o.preview) {
+      r.png = out.final_path("calibrate.png");
+      if (o.progress) std::fprintf(stderr, "popup90: preview %s\n", r.png.c_str());
+      // Folded part way, so the picture shows what the pieces are for.
+      preview_png(scad, out.staged("calibrate.png"), {"-D", "fold=50", "--camera=0,0,0,60,0,30,0"}, o.openscad,
+                  o.timeout);
+    }
+    r.files = out.commit();
+  } catch (const Error& e) {
+    throw Error(out.unstaged(e.what()));
+  }
+  return r;
+}
+
+}  // namespace popup90

@@ -1,0 +1,151 @@
+#include "popup90/verify/printability.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <polyclipping/clipper.hpp>
+
+#include "popup90/base/error.hpp"
+#include "popup90/geom/projection.hpp"
+#include "popup90/model/constraints.hpp"
+
+namespace popup90 {
+
+namespace {
+
+struct Gap {
+  std::string name;
+  std::vector<HingePiece> pieces;  // where the fold is a hinge (between the cut-outs of the children on it)
+  double y;                        // flat y' of the gap's centre line
+};
+
+// The hinge gaps the webs span, with the flat y' of each gap's centre line.
+std::vector<Gap> gaps_of(const Kinematics& k, const PrintParams& p) {
+  std::vector<Gap> out;
+  out.push_back({"the base fold", hinge_pieces(k, p, 0, PatchKind::vertical), 0});
+  for (const auto& c : k.components()) {
+    if (c.id == 0) continue;
+    const std::string id = "component " + std::to_string(c.id);
+    const std::vector<HingePiece> whole{{c.x0, c.x1}};
+    // Vertical patches run toward +y' from their concave fold, horizontal ones toward −y'.
+    out.push_back({"the concave fold of the vertical patch of " + id, hinge_pieces(k, p, c.id, PatchKind::vertical),
+                   c.Y_V + p.g_f / 2});
+    out.push_back({"the concave fold of the horizontal patch of " + id, hinge_pieces(k, p, c.id, PatchKind::horizontal),
+                   c.Y_H - p.g_f / 2});
+    out.push_back({"the convex fold of " + id + " (vertical side)", whole, c.Y_C - p.g_f / 4});
+    out.push_back({"the convex fold of " + id + " (horizontal side)", whole, c.Y_C + p.g_f / 4});
+  }
+  return out;
+}
+
+}  // namespace
+
+Printability check_printability(const Kinematics& k, const PrintParams& p, const Mesh& print) {
+  Printability r;
+  const MeshReport mr = analyze(print);
+  if (!mr.closed_manifold()) r.problems.push_back("the print is not a closed manifold: " + mr.summary());
+  if (mr.components != 1) r.problems.push_back("the print is in " + std::to_string(mr.components) + " pieces");
+  const Vec3 size = mr.bbox.max - mr.bbox.min;
+  if (size.x > p.bed[0] + 1e-6 || size.y > p.bed[1] + 1e-6 || size.z > p.bed[2] + 1e-6)
+    r.problems.push_back("the print (" + fmt_len(size.x) + " x " + fmt_len(size.y) + " x " + fmt_len(size.z) +
+                         " mm) does not fit the bed (" + fmt_len(p.bed[0]) + " x " + fmt_len(p.bed[1]) + " x " +
+                         fmt_len(p.bed[2]) + " mm)");
+
+  // Hinge webs: along each gap's centre line the material must be nothing (a cut) or exactly the
+  // web, T_f thick at the top of the print; runs of web are the hinge pieces.
+  const double step = 0.05, tol = 1e-3;
+  for (const Gap& g : gaps_of(k, p)) {
+    HingeMeasure h;
+    h.name = g.name;
+    h.y = g.y;
+    double thick = 0;
+    int samples = 0;
+    std::vector<double> lengths;
+    bool bad = false;
+    for (const HingePiece& piece : g.pieces) {
+      double run0 = 0;
+      bool in_run = false;
+      const int n = static_cast<int>(std::floor((piece.x1 - piece.x0) / step));
+      for (int i = 0; i <= n && !bad; ++i) {
+        const double x = std::min(piece.x0 + (i + 0.5) * step, piece.x1 - 1e-6);
+        const auto iv = z_intervals(print, x, g.y);
+        bool web = false;
+        if (iv.size() == 1 && std::abs(iv[0].second - p.T) < tol &&
+            std::abs(iv[0].second - iv[0].first - p.T_f) < tol) {
+          web = true;
+          thick += iv[0].second - iv[0].first, samples++;
+        } else if (!iv.empty()) {
+          double t = 0;
+          for (auto [a, b] : iv) t += b - a;
+          r.problems.push_back(g.name + ": at x = " + fmt_len(x) + " the hinge gap holds " + fmt_len(t) +
+                               " mm of material, not a " + fmt_len(p.T_f) + " mm web at the top");
+          bad = true;
+        }
+        if (web && !in_run) run0 = x - step / 2, in_run = true;
+        if (!web && in_run) lengths.push_back(x - step / 2 - run0), in_run = false;
+      }
+      if (in_run) lengths.push_back(piece.x1 - run0);
+    }
+    h.pieces = static_cast<int>(lengths.size());
+    for (double l : lengths) h.length += l;
+    h.shortest = lengths.empty() ? 0 : *std::min_element(lengths.begin(), lengths.end());
+    h.thickness = samples ? thick / samples : 0;
+    // Pieces shorter than a nozzle cannot be printed as webs (sampling: ± one step).
+    for (double l : lengths)
+      if (l + step < p.nozzle)
+        r.problems.push_back(g.name + ": a hinge piece is " + fmt_len(l) + " mm long (< nozzle " + fmt_len(p.nozzle) +
+                             ")");
+    r.hinges.push_back(h);
+  }
+
+  // Slivers: the top view opened by the nozzle width (shrunk by half of it, grown back) loses the
+  // strips narrower than a nozzle; square and obtuse corners come back whole with mitred offsets.
+  ClipperLib::Paths top;
+  for (const Ring& ring : project_up(print)) {
+    ClipperLib::Path pth;
+    for (const auto& q : ring)
+      pth.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
+    top.push_back(pth);
+  }
+  const double half = p.nozzle / 2 * kClipperUnitsPerMm;
+  ClipperLib::Paths shrunk, opened, lost;
+  ClipperLib::ClipperOffset in(4.0, 0.001 * kClipperUnitsPerMm), out(4.0, 0.001 * kClipperUnitsPerMm);
+  in.AddPaths(top, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  in.Execute(shrunk, -half);
+  out.AddPaths(shrunk, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  out.Execute(opened, half);
+  ClipperLib::Clipper diff;
+  diff.AddPaths(top, ClipperLib::ptSubject, true);
+  diff.AddPaths(opened, ClipperLib::ptClip, true);
+  diff.Execute(ClipperLib::ctDifference, lost, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  const double mm2 = kClipperUnitsPerMm * kClipperUnitsPerMm;
+  // A bridge narrower than a nozzle joins parts the opening separates; a flap is a lost strip
+  // longer than five nozzles. Anything else lost is the tip of an acute corner of a trimmed
+  // outline: thinner than a nozzle at its point by nature, so counted, not refused.
+  auto outers = [](const ClipperLib::Paths& ps) {
+    return std::count_if(ps.begin(), ps.end(), [](const ClipperLib::Path& q) { return ClipperLib::Orientation(q); });
+  };
+  if (outers(opened) > outers(top))
+    r.problems.push_back("a bridge of material narrower than the nozzle (" + fmt_len(p.nozzle) +
+                         " mm) joins parts of the print");
+  for (const auto& pth : lost) {
+    const double a = std::abs(ClipperLib::Area(pth)) / mm2;
+    if (a < 0.01) continue;  // too small for a slicer to print anything
+    ClipperLib::cInt x0 = pth[0].X, x1 = x0, y0 = pth[0].Y, y1 = y0;
+    for (const auto& q : pth)
+      x0 = std::min(x0, q.X), x1 = std::max(x1, q.X), y0 = std::min(y0, q.Y), y1 = std::max(y1, q.Y);
+    const double len = std::max(x1 - x0, y1 - y0) / kClipperUnitsPerMm;
+    if (len < 5 * p.nozzle) {
+      r.corner_tips++, r.corner_tip_area += a;
+      continue;
+    }
+    r.sliver_area += a;
+    r.problems.push_back("a strip of material narrower than the nozzle (" + fmt_len(a) + " mm², " + fmt_len(len) +
+                         " mm long, at x [" + fmt_len(x0 / kClipperUnitsPerMm) + ", " +
+                         fmt_len(x1 / kClipperUnitsPerMm) + "], y [" + fmt_len(y0 / kClipperUnitsPerMm) + ", " +
+                         fmt_len(y1 / kClipperUnitsPerMm) + "])");
+  }
+  return r;
+}
+
+}  // namespace popup90
