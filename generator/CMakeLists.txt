@@ -63,6 +63,7 @@ popup90_layer(pipeline SOURCES src/pipeline/calibrate.cpp src/pipeline/pipeline.
 add_library(popup90_core INTERFACE)
 target_link_libraries(popup90_core INTERFACE popup90_pipeline)
 
-add_executable(popup90 app/main.cpp app/edit_commands.cpp app/watch.cpp app/tune_commands.cpp)
+add_executable(popup90 app/main.cpp app/common.cpp app/design_commands.cpp app/edit_commands.cpp app/watch.cpp
+                       app/tune_commands.cpp)
 target_link_libraries(popup90 PRIVATE popup90_core CLI11::CLI11)
 target_compile_options(popup90 PRIVATE -Wall -Wextra)

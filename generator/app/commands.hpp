@@ -1,12 +1,13 @@
-// The design-loop subcommands of the popup90 CLI (init, add, resize, move, delete, list, watch).
-// main.cpp parses the arguments into these structs; each function returns the exit code.
+// The popup90 command line: one file per command group registers its subcommands and runs them;
+// main.cpp only dispatches. All terminal output of popup90 is written here, in app/.
 #pragma once
+#include <functional>
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "popup90/base/process.hpp"
+#include <CLI/CLI.hpp>
+
 #include "popup90/model/design.hpp"
 #include "popup90/model/profiles.hpp"
 
@@ -16,56 +17,21 @@ namespace popup90::cli {
 // 2 bad input or a failing tool.
 constexpr int kViolations = 1, kBadInput = 2;
 
-struct InitArgs {
-  std::string out, target, up = "z", name, base;  // base "U,H,D" for a design without target
-  double scale = 1, margin = 5, behind = 0.4;
-  bool force = false, allow_invalid = false;
-};
-int init(const InitArgs& a);
+// The command the arguments chose, run once they are all parsed; returns the exit code.
+using Command = std::function<int()>;
+inline void on_run(CLI::App* sub, Command& chosen, Command run) {
+  sub->callback([&chosen, run] { chosen = run; });
+}
+
+void add_design_commands(CLI::App& app, Command& chosen);  // check, verify, generate, render
+void add_edit_commands(CLI::App& app, Command& chosen);    // init, import-layout, add, resize, move, delete, list
+void add_watch_command(CLI::App& app, Command& chosen);    // watch
+void add_tune_commands(CLI::App& app, Command& chosen);    // calibrate, profile save | list | delete
+
+inline constexpr const char* kProfileHelp =
+    "apply a saved print-parameter profile (popup90 profile list); -D wins over it";
 // "U,H,D" of --base (init, import-layout): three lengths > 0, in mm.
 Base parse_base(const std::string& text);
-
-struct EditArgs {
-  std::string design;
-  bool allow_invalid = false;
-  // add
-  std::string on;
-  std::optional<double> at, width, height, depth;
-  // resize / move / delete
-  int id = 0;
-  std::optional<double> dx, x;
-};
-int add(const EditArgs& a);
-int resize(const EditArgs& a);
-int move(const EditArgs& a);
-int remove(const EditArgs& a);  // popup90 delete
-int list(const std::string& design);
-
-struct WatchArgs {
-  std::string design, out, profile;
-  std::vector<std::string> defines;
-  bool standalone = false, force = false;
-  int count = 0;          // stop after this many updates (0: never)
-  double interval = 0.2;  // seconds between looks at the files
-};
-int watch(const WatchArgs& a);
-
-// Tuning for a printer and filament (paper §3.2): the hinge test plate and saved profiles.
-struct CalibrateArgs {
-  std::string out, T = "1:0.5:3", g_f = "0.1:0.2:0.7", profile, openscad, bed;
-  std::optional<double> T_f, g, piece_T, piece_g_f;  // unset: the profile's, else popup90's defaults
-  double width = 24, length = 14, label = 0.4, timeout = kDefaultToolTimeout;
-  bool force = false, preview = false, slice = false, quiet = false;
-};
-int calibrate(const CalibrateArgs& a);
-
-struct ProfileArgs {
-  std::string name;
-  std::optional<double> T, T_f, g, g_f, nozzle;
-};
-int profile_save(const ProfileArgs& a);
-int profile_list();
-int profile_delete(const std::string& name);
 // `--profile NAME` of calibrate: the profile's values into the overrides where they are not set
 // already; "" does nothing.
 void apply_named_profile(const std::string& name, std::map<std::string, double>& overrides);

@@ -1,16 +1,20 @@
-// popup90 init / add / resize / move / delete / list: the design file is read, changed in memory,
-// checked against the constraints and only then written back (atomically, in the canonical layout).
+// popup90 init / add / resize / move / delete / list / import-layout: the design file is read, changed
+// in memory, checked against the constraints and only then written back (atomically, in the
+// canonical layout).
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "popup90/base/error.hpp"
 #include "popup90/base/files.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/model/constraints.hpp"
 #include "popup90/model/design_edit.hpp"
 #include "popup90/model/design_json.hpp"
+#include "popup90/model/prototype_layout.hpp"
 #include "popup90/model/target_mesh.hpp"
 
 namespace fs = std::filesystem;
@@ -18,6 +22,29 @@ namespace fs = std::filesystem;
 namespace popup90::cli {
 
 namespace {
+
+struct InitArgs {
+  std::string out, target, up = "z", name, base;  // base "U,H,D" for a design without target
+  double scale = 1, margin = 5, behind = 0.4;
+  bool force = false, allow_invalid = false;
+};
+
+struct EditArgs {
+  std::string design;
+  bool allow_invalid = false;
+  // add
+  std::string on;
+  std::optional<double> at, width, height, depth;
+  // resize / move / delete
+  int id = 0;
+  std::optional<double> dx, x;
+};
+
+struct ImportArgs {
+  std::string layout, base, name, out, target, up = "z";
+  double scale = 1;
+  bool force = false;
+};
 
 const auto len = fmt_short;
 
@@ -148,6 +175,112 @@ int remove(const EditArgs& a) {
 int list(const std::string& design) {
   std::fputs(tree_text(load_design(design)).c_str(), stdout);
   return 0;
+}
+
+// The prototype's layout file into a design (its base size is not in the file).
+int import_layout(const ImportArgs& a) {
+  const Base b = parse_base(a.base);
+  std::vector<std::string> warnings;
+  Design d = import_prototype_layout(a.layout, b, a.scale, &warnings);
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (!a.target.empty()) {
+    // Stored relative to the design file when possible, so the folder can move.
+    std::error_code ec;
+    const fs::path rel = fs::relative(fs::absolute(a.target), fs::absolute(a.out).parent_path(), ec);
+    d.target = Target{ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up[0], {0, 0, 0}};
+  }
+  if (!a.name.empty()) {
+    d.name = a.name;
+  } else {
+    const std::string stem = fs::path(a.out).filename().string();
+    d.name = stem.substr(0, stem.find('.'));
+  }
+  const std::string text = design_to_json(d);
+  parse_design(text, a.out);  // the result must read back as a valid design
+  refuse_overwriting_input(a.out, a.layout, "the layout file");
+  refuse_overwriting_input(a.out, a.target, "the target mesh");
+  if (file_exists(a.out) && !a.force) throw Error(a.out + ": exists; not overwriting it (use --force)");
+  write_file_atomic(a.out, text);
+  std::printf("wrote %s: %zu components\n", a.out.c_str(), d.components.size());
+  return 0;
+}
+
+void add_edit_commands(CLI::App& app, Command& chosen) {
+  // The design loop (paper §4): init, add, resize, move, delete, list; and the prototype's layouts.
+  const auto ia = std::make_shared<InitArgs>();
+  auto* ini = app.add_subcommand("init", "start a design: a base fitted to the target (or --base), no components yet");
+  ini->add_option("-o,--output", ia->out, "the new *.popup.json")->required();
+  ini->add_option("--target", ia->target, "target mesh (STL, OFF, OBJ, PLY); the base fits its bounding box");
+  ini->add_option("--up", ia->up, "up axis of the target: z or y")->check(CLI::IsMember({"z", "y"}));
+  ini->add_option("--scale", ia->scale, "length factor from the mesh's unit to mm")->check(positive());
+  ini->add_option("--margin", ia->margin, "room around the target, mm (default 5)")->check(non_negative());
+  ini->add_option("--behind", ia->behind,
+                  "share of the target's depth behind the wall, lost to the pop-up (default 0.4; "
+                  "the folds must cut into the target for its shape to be kept)")
+      ->check(between(0, 0.95));
+  ini->add_option("--base", ia->base, "without a target: base size U,H,D in mm");
+  ini->add_option("--name", ia->name, "design name (default: from the output file)");
+  ini->add_flag("--force", ia->force, "overwrite an existing design file");
+  ini->add_flag("--allow-invalid", ia->allow_invalid,
+                "write it even when the base breaks a constraint (e.g. larger than the bed)");
+  on_run(ini, chosen, [ia] { return init(*ia); });
+
+  const auto ea = std::make_shared<EditArgs>();
+  auto edit_cmd = [&](const char* cmd, const char* help, bool with_id) {
+    auto* sub = app.add_subcommand(cmd, help);
+    sub->add_option("design", ea->design, "the *.popup.json design (rewritten in place)")->required();
+    if (with_id) sub->add_option("id", ea->id, "component id (popup90 list shows them)")->required()->check(positive());
+    sub->add_flag("--allow-invalid", ea->allow_invalid, "write the edit even when it breaks a constraint");
+    return sub;
+  };
+  auto sizes = [&](CLI::App* sub, const char* width, const char* height, const char* depth) {
+    sub->add_option("--width", ea->width, width)->check(positive());
+    sub->add_option("--height", ea->height, height)->check(positive());
+    sub->add_option("--depth", ea->depth, depth)->check(positive());
+  };
+  auto* add_cmd =
+      edit_cmd("add", "add a component on a concave fold, centred on its free part; prints the new id", false);
+  add_cmd
+      ->add_option("--on", ea->on,
+                   "the fold: base, ID.vertical (the foot of V(ID)) or ID.horizontal (the back of H(ID))")
+      ->required();
+  add_cmd
+      ->add_option("--at", ea->at,
+                   "centre it at this X, on a free part of the fold (default: the middle of its longest free part; "
+                   "popup90 list shows them)")
+      ->check(finite());
+  sizes(add_cmd, "width u (default 0.8 of the free part)",
+        "height a of its vertical patch (default 0.35 of the free wall)",
+        "depth b of its horizontal patch (default 0.35 of the free floor)");
+  on_run(add_cmd, chosen, [ea] { return add(*ea); });
+  auto* rsz =
+      edit_cmd("resize", "change a component's sizes (width about its centre; what is on it stays in place)", true);
+  sizes(rsz, "new width u", "new height a", "new depth b");
+  on_run(rsz, chosen, [ea] { return resize(*ea); });
+  auto* mov = edit_cmd("move", "move a component and everything on it along its fold", true);
+  mov->add_option("--dx", ea->dx, "shift along X, mm")->check(finite());
+  mov->add_option("--x", ea->x, "new offset from the parent fold's left end, mm")->check(finite());
+  on_run(mov, chosen, [ea] { return move(*ea); });
+  auto* del = edit_cmd("delete", "delete a component and all its descendants", true);
+  on_run(del, chosen, [ea] { return remove(*ea); });
+  auto* lst = app.add_subcommand("list", "print the component tree: sizes, fold positions, free parts of every fold");
+  lst->add_option("design", ea->design, "the *.popup.json design")->required();
+  on_run(lst, chosen, [ea] { return list(ea->design); });
+
+  const auto im = std::make_shared<ImportArgs>();
+  auto* imp = app.add_subcommand("import-layout", "convert the prototype's layout file into a design");
+  imp->add_option("layout", im->layout, "the prototype's LAYOUT.txt")->required();
+  imp->add_option("--base", im->base, "base size U,H,D in mm (not stored in the layout file)")->required();
+  imp->add_option("--scale", im->scale, "length factor from the layout's unit to mm (the prototype uses cm: 10)")
+      ->required()
+      ->check(positive());
+  imp->add_option("--name", im->name, "design name (default: from the output file)");
+  imp->add_option("-o,--output", im->out, "output *.popup.json")->required();
+  imp->add_flag("--force", im->force, "overwrite an existing design file");
+  imp->add_option("--target", im->target, "target mesh of the layout (scaled by --scale like the layout)");
+  imp->add_option("--up", im->up, "up axis of the target: z or y (the prototype's meshes are y up)")
+      ->check(CLI::IsMember({"z", "y"}));
+  on_run(imp, chosen, [im] { return import_layout(*im); });
 }
 
 }  // namespace popup90::cli

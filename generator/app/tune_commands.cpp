@@ -1,8 +1,11 @@
 // popup90 calibrate and popup90 profile: tune T, T_f, g, g_f for a printer and filament (paper
 // §3.2: "these should be tuned depending on the printer device and materials").
 #include <cstdio>
+#include <memory>
+#include <optional>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "popup90/base/error.hpp"
 #include "popup90/model/profiles.hpp"
 #include "popup90/pipeline/calibrate.hpp"
@@ -10,47 +13,21 @@
 
 namespace popup90::cli {
 
-void apply_named_profile(const std::string& name, std::map<std::string, double>& overrides) {
-  if (name.empty()) return;
-  const Profile p = find_profile(name);
-  apply_profile(p, overrides);
-  std::fprintf(stderr, "popup90: profile %s: %s\n", p.name.c_str(), p.summary().c_str());
-}
+namespace {
 
-std::map<std::string, double> overrides_of(const std::vector<std::string>& defines, const std::string& profile) {
-  std::map<std::string, double> o;
-  for (const auto& d : defines) parse_define(d, o);
-  apply_named_profile(profile, o);
-  return o;
-}
+struct CalibrateArgs {
+  std::string out, T = "1:0.5:3", g_f = "0.1:0.2:0.7", profile, openscad, bed;
+  std::optional<double> T_f, g, piece_T, piece_g_f;  // unset: the profile's, else popup90's defaults
+  double width = 24, length = 14, label = 0.4, timeout = kDefaultToolTimeout;
+  bool force = false, preview = false, slice = false, quiet = false;
+};
 
-std::vector<Profile> parameter_set_profiles() {
-  std::string warning;
-  std::vector<Profile> all = profiles_for_parameter_sets(&warning);
-  if (!warning.empty())
-    std::fprintf(stderr, "popup90: warning: %s; the Customizer's parameter sets list only the design's values\n",
-                 warning.c_str());
-  return all;
-}
+struct ProfileArgs {
+  std::string name;
+  std::optional<double> T, T_f, g, g_f, nozzle;
+};
 
-std::string terminal_text(const std::string& s) {
-  std::string m;
-  for (unsigned char c : s) {
-    if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\x%02x", c);
-      m += b;
-    } else {
-      m += static_cast<char>(c);
-    }
-  }
-  return m;
-}
-
-void print_error(const std::string& message) {
-  const std::string m = "popup90: " + terminal_text(message) + "\n";
-  std::fwrite(m.data(), 1, m.size(), stderr);
-}
+}  // namespace
 
 int calibrate(const CalibrateArgs& a) {
   Plate plate;
@@ -137,6 +114,58 @@ int profile_delete(const std::string& name) {
   delete_profile(name, path);
   std::printf("deleted profile %s from %s\n", name.c_str(), path.c_str());
   return 0;
+}
+
+void add_tune_commands(CLI::App& app, Command& chosen) {
+  // Tuning for a printer and filament (paper §3.2): calibrate, profile save/list/delete.
+  const auto ca = std::make_shared<CalibrateArgs>();
+  auto* cal = app.add_subcommand(
+      "calibrate", "write and render the hinge test plate: one piece per (T, g_f) pair, a convex fold, a g gap");
+  cal->add_option("-o,--output", ca->out, "output folder (calibrate.scad, calibrate.stl, calibrate.json)")->required();
+  cal->add_option("--T", ca->T, "patch thicknesses, one row each: FROM:STEP:TO or one value (default 1:0.5:3)");
+  cal->add_option("--g_f", ca->g_f, "hinge gaps, one column each: FROM:STEP:TO or one value (default 0.1:0.2:0.7)");
+  cal->add_option("--T_f", ca->T_f, "hinge web thickness of every piece (default: the profile's, else 0.2)")
+      ->check(positive());
+  cal->add_option("--g", ca->g, "gap around the flap of the g-gap piece (default: the profile's, else 0.5)")
+      ->check(positive());
+  cal->add_option("--piece-T", ca->piece_T, "T of the convex and g-gap pieces (default: the profile's, else 2)")
+      ->check(positive());
+  cal->add_option("--piece-g_f", ca->piece_g_f, "g_f of the convex and g-gap pieces (default: the profile's, else 0.5)")
+      ->check(positive());
+  cal->add_option("--profile", ca->profile, "take T_f, g and the convex/g-gap pieces' T, g_f from a saved profile");
+  cal->add_option("--width", ca->width, "width of every piece along its fold, mm (default 24)")->check(positive());
+  cal->add_option("--length", ca->length, "length of each patch across the fold, mm (default 14)")->check(positive());
+  cal->add_option("--label", ca->label, "height of the embossed labels, mm; 0: none (default 0.4)")
+      ->check(non_negative());
+  cal->add_option("--bed", ca->bed, "bed size X,Y in mm the plate must fit (default 220,220)");
+  cal->add_option("--openscad", ca->openscad, "openscad executable (default: from PATH)");
+  cal->add_flag("--preview", ca->preview, "also calibrate.png");
+  cal->add_flag("--slice", ca->slice, "also calibrate.gcode, sliced by prusa-slicer (print time and filament)");
+  cal->add_flag("--force", ca->force, "overwrite a calibrate.scad you edited");
+  cal->add_flag("-q,--quiet", ca->quiet, "no progress output");
+  cal->add_option("--timeout", ca->timeout,
+                  "seconds openscad or prusa-slicer may run before popup90 stops it; 0: no limit")
+      ->default_val(kDefaultToolTimeout)
+      ->check(non_negative());
+  on_run(cal, chosen, [ca] { return calibrate(*ca); });
+
+  auto* prof =
+      app.add_subcommand("profile", "keep named print-parameter sets (in $XDG_CONFIG_HOME/popup90/profiles.json)");
+  prof->require_subcommand(1);
+  const auto pa = std::make_shared<ProfileArgs>();
+  auto* psave = prof->add_subcommand("save", "save a profile, or update the values it names");
+  psave->add_option("name", pa->name, "e.g. eTPU-95A@0.4mm")->required();
+  psave->add_option("--T", pa->T, "patch thickness, mm")->check(positive());
+  psave->add_option("--T_f", pa->T_f, "hinge web thickness, mm")->check(positive());
+  psave->add_option("--g", pa->g, "gap between patches that are not hinged, mm")->check(positive());
+  psave->add_option("--g_f", pa->g_f, "hinge gap, mm")->check(positive());
+  psave->add_option("--nozzle", pa->nozzle, "nozzle diameter, mm")->check(positive());
+  on_run(psave, chosen, [pa] { return profile_save(*pa); });
+  auto* plist = prof->add_subcommand("list", "print the saved profiles");
+  on_run(plist, chosen, [] { return profile_list(); });
+  auto* pdel = prof->add_subcommand("delete", "delete a profile");
+  pdel->add_option("name", pa->name, "the profile")->required();
+  on_run(pdel, chosen, [pa] { return profile_delete(pa->name); });
 }
 
 }  // namespace popup90::cli

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "popup90/base/error.hpp"
 #include "popup90/base/files.hpp"
 #include "popup90/base/output_set.hpp"
@@ -23,6 +24,14 @@ namespace fs = std::filesystem;
 namespace popup90::cli {
 
 namespace {
+
+struct WatchArgs {
+  std::string design, out, profile;
+  std::vector<std::string> defines;
+  bool standalone = false, force = false;
+  int count = 0;          // stop after this many updates (0: never)
+  double interval = 0.2;  // seconds between looks at the files
+};
 
 // What identifies a version of a file: modification time and size (missing: empty).
 using Stamp = std::pair<long long, long long>;
@@ -126,6 +135,23 @@ int watch(const WatchArgs& a) {
     rc = u.rc;
   }
   return rc;  // of the last update (with --count)
+}
+
+void add_watch_command(CLI::App& app, Command& chosen) {
+  const auto wa = std::make_shared<WatchArgs>();
+  auto* wat = app.add_subcommand(
+      "watch", "regenerate OUT/NAME.scad and the check result whenever the design or its target changes");
+  wat->add_option("design", wa->design, "the *.popup.json design")->required();
+  wat->add_option("-o,--output", wa->out, "output folder")->required();
+  wat->add_option("-D", wa->defines, "override a print parameter, e.g. -D T=3");
+  wat->add_option("--profile", wa->profile, kProfileHelp);
+  wat->add_flag("--standalone", wa->standalone, "inline the library into the .scad");
+  wat->add_flag("--force", wa->force, "overwrite a .scad you edited");
+  wat->add_option("--count", wa->count, "stop after this many updates (default: run until Ctrl-C)")
+      ->check(non_negative());
+  wat->add_option("--interval", wa->interval, "seconds between looks at the files (default 0.2)")
+      ->check(between(0.01, 60));
+  on_run(wat, chosen, [wa] { return watch(*wa); });
 }
 
 }  // namespace popup90::cli
