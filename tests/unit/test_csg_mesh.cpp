@@ -6,6 +6,7 @@
 #include "popup90/build/builder.hpp"
 #include "popup90/csg/csg.hpp"
 #include "popup90/geom/mesh.hpp"
+#include "popup90/scad/scad_emitter.hpp"
 
 using namespace popup90;
 
@@ -25,11 +26,11 @@ void add_box(Mesh& m, Vec3 a, Vec3 b) {
 TEST_SUITE("csg") {
   TEST_CASE("expressions print as readable OpenSCAD") {
     using csg::Expr;
-    CHECK((Expr(10) - Expr::of(csg::g)).scad() == "10 - $g");
-    CHECK((Expr::of(csg::g_f) * 0.5).scad() == "$g_f / 2");
-    CHECK((Expr(-1.25) + Expr::of(csg::T, 2)).scad() == "-1.25 + 2 * $T");
-    CHECK(Expr(0).scad() == "0");
-    CHECK(Expr(-0.0).scad() == "0");
+    CHECK(scad_expr(Expr(10) - Expr::of(csg::g)) == "10 - $g");
+    CHECK(scad_expr(Expr::of(csg::g_f) * 0.5) == "$g_f / 2");
+    CHECK(scad_expr(Expr(-1.25) + Expr::of(csg::T, 2)) == "-1.25 + 2 * $T");
+    CHECK(scad_expr(Expr(0)) == "0");
+    CHECK(scad_expr(Expr(-0.0)) == "0");
     PrintParams p;
     p.g = 0.7;
     CHECK((Expr(10) - Expr::of(csg::g)).eval(p) == doctest::Approx(9.3));

@@ -1,16 +1,10 @@
 #include "popup90/csg/csg.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
 namespace popup90::csg {
-
-const char* scad_name(Param p) {
-  static const char* names[kParams] = {"$T", "$T_f", "$g", "$g_f"};
-  return names[p];
-}
 
 Expr Expr::operator+(const Expr& o) const {
   Expr r = *this;
@@ -31,43 +25,6 @@ double Expr::eval(const PrintParams& p) const {
   double r = c;
   for (int i = 0; i < kParams; ++i) r += k[i] * vals[i];
   return r;
-}
-
-namespace {
-// Canonical number text: the shortest that reads back as the same double (so OpenSCAD computes
-// with exactly the numbers the native engine uses), no "-0".
-std::string num(double v) {
-  if (v == 0) return "0";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-}  // namespace
-
-std::string Expr::scad() const {
-  std::string out;
-  bool first = true;
-  if (c != 0 || std::all_of(k.begin(), k.end(), [](double v) { return v == 0; })) {
-    out = num(c);
-    first = false;
-  }
-  for (int i = 0; i < kParams; ++i) {
-    double v = k[i];
-    if (v == 0) continue;
-    const bool neg = v < 0;
-    v = std::fabs(v);
-    std::string term = scad_name(static_cast<Param>(i));
-    if (v == 0.5)
-      term += " / 2";
-    else if (v != 1)
-      term = num(v) + " * " + term;
-    if (first)
-      out = (neg ? "-" : "") + term;
-    else
-      out += (neg ? " - " : " + ") + term;
-    first = false;
-  }
-  return out;
 }
 
 double analytic_thickness(const PatchSolid& s, const PrintParams& p, double x, double y) {

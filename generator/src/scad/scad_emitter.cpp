@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -20,8 +22,49 @@ namespace {
 constexpr const char* kHashTag = "\n// popup90-hash: ";
 constexpr const char* kPlaceholder = "0000000000000000";
 
-std::string num(double v) { return csg::Expr(v).scad(); }
-std::string pair(const csg::Expr& a, const csg::Expr& b) { return "[" + a.scad() + ", " + b.scad() + "]"; }
+// The print parameters as the generated file's special variables, in csg::Param order.
+constexpr const char* kParamNames[csg::kParams] = {"$T", "$T_f", "$g", "$g_f"};
+
+// Canonical number text: the shortest that reads back as the same double (so OpenSCAD computes
+// with exactly the numbers the native engine uses), no "-0".
+std::string canonical(double v) {
+  if (v == 0) return "0";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+}  // namespace
+
+std::string scad_expr(const csg::Expr& e) {
+  std::string out;
+  bool first = true;
+  if (e.c != 0 || std::all_of(e.k.begin(), e.k.end(), [](double v) { return v == 0; })) {
+    out = canonical(e.c);
+    first = false;
+  }
+  for (int i = 0; i < csg::kParams; ++i) {
+    double v = e.k[i];
+    if (v == 0) continue;
+    const bool neg = v < 0;
+    v = std::fabs(v);
+    std::string term = kParamNames[i];
+    if (v == 0.5)
+      term += " / 2";
+    else if (v != 1)
+      term = canonical(v) + " * " + term;
+    if (first)
+      out = (neg ? "-" : "") + term;
+    else
+      out += (neg ? " - " : " + ") + term;
+    first = false;
+  }
+  return out;
+}
+
+namespace {
+
+std::string num(double v) { return scad_expr(csg::Expr(v)); }
+std::string pair(const csg::Expr& a, const csg::Expr& b) { return "[" + scad_expr(a) + ", " + scad_expr(b) + "]"; }
 
 std::string slab_call(const csg::Slab& s) {
   std::ostringstream o;

@@ -1,6 +1,6 @@
 // The CSG description of a pop-up: one tree per patch, in the flat frame (slabs in z ∈ [−T, 0]),
-// whose lengths are affine expressions of the print parameters. The OpenSCAD emitter prints it;
-// evaluators (the analytic volume, later a native engine) read the same tree.
+// whose lengths are affine expressions of the print parameters. It knows no OpenSCAD syntax: the
+// emitter (scad/) prints it, the native engine and the analytic oracle evaluate the same tree.
 #pragma once
 #include <array>
 #include <memory>
@@ -14,7 +14,6 @@ namespace popup90::csg {
 
 enum Param { T, T_f, g, g_f };
 constexpr int kParams = 4;
-const char* scad_name(Param p);  // "$T", "$T_f", "$g", "$g_f"
 
 // c + Σ k_i · param_i
 struct Expr {
@@ -32,7 +31,6 @@ struct Expr {
   Expr operator-(const Expr& o) const;
   Expr operator*(double s) const;
   double eval(const PrintParams& p) const;
-  std::string scad() const;  // "10.5 - $g", "$g_f / 2"
 };
 
 // Axis-aligned rectangle in the flat frame (x, y'); cuts go through the whole slab thickness.
@@ -108,7 +106,6 @@ struct Module {
   std::string name;
   std::string doc;
   NodeP body;
-  bool two_d = false;
 };
 
 // One patch: its body in the flat frame, placed at θ by the rigid pose of its PatchRef.

@@ -15,6 +15,9 @@ struct ScadOptions {
 };
 
 std::string emit_scad(const csg::Program& prog, const ScadOptions& opt);
+// An expression as the generated file writes it: "10.5 - $g", "$g_f / 2", numbers in their
+// shortest round-trip form (OpenSCAD computes with exactly the native engine's numbers).
+std::string scad_expr(const csg::Expr& e);
 
 // The library, as inlined into a standalone file.
 const std::string& scad_library_text();
