@@ -36,7 +36,7 @@ endfunction()
 
 popup90_layer(base
   SOURCES src/base/cleanup.cpp src/base/error.cpp src/base/files.cpp src/base/json_reader.cpp src/base/output_set.cpp
-          src/base/process.cpp
+          src/base/process.cpp src/base/progress.cpp
   PUBLIC nlohmann_json::nlohmann_json)
 # Everything that may include CGAL agrees on it (lazy-exact locks cost 12-30 %, bench/).
 target_compile_definitions(popup90_base PUBLIC CGAL_HAS_NO_THREADS)
@@ -63,7 +63,7 @@ popup90_layer(pipeline SOURCES src/pipeline/calibrate.cpp src/pipeline/pipeline.
 add_library(popup90_core INTERFACE)
 target_link_libraries(popup90_core INTERFACE popup90_pipeline)
 
-add_executable(popup90 app/main.cpp app/common.cpp app/design_commands.cpp app/edit_commands.cpp app/watch.cpp
-                       app/tune_commands.cpp)
+add_executable(popup90 app/main.cpp app/common.cpp app/design_commands.cpp app/edit_commands.cpp app/terminal.cpp
+                       app/tune_commands.cpp app/watch.cpp)
 target_link_libraries(popup90 PRIVATE popup90_core CLI11::CLI11)
 target_compile_options(popup90 PRIVATE -Wall -Wextra)

@@ -8,6 +8,7 @@
 #include "popup90/base/error.hpp"
 #include "popup90/model/constraints.hpp"
 #include "popup90/pipeline/pipeline.hpp"
+#include "terminal.hpp"
 
 namespace popup90::cli {
 
@@ -40,7 +41,7 @@ Prepared& kept(Prepared&& p) {
 }
 
 Prepared& prepared(const DesignArgs& a) {
-  return kept(prepare(a.design, overrides_of(a.defines, a.profile), false, Upto::checks));
+  return kept(prepare(a.design, overrides_of(a.defines, a.profile), nullptr, Upto::checks));
 }
 
 // What verify (or render --verify) found wrong, one line each, on stderr.
@@ -53,7 +54,7 @@ void print_problems(const std::string& design, const Verification& v) {
 }
 
 int check(const DesignArgs& a) {
-  const Prepared p = prepare(a.design, overrides_of(a.defines, a.profile), false, Upto::checks);
+  const Prepared p = prepare(a.design, overrides_of(a.defines, a.profile), nullptr, Upto::checks);
   if (int rc = report_violations(p, false)) return rc;
   const size_t n = p.design.components.size();
   std::printf("%s: %zu component%s, all constraints hold (T %s, g %s, nozzle %s)\n", a.design.c_str(), n,
@@ -65,7 +66,8 @@ int check(const DesignArgs& a) {
 int verify_command(const DesignArgs& a) {
   Prepared& p = prepared(a);
   if (int rc = report_violations(p, a.allow_invalid)) return rc;
-  build(p, true);
+  TerminalProgress progress;
+  build(p, &progress);
   FoldCheckOptions fo;
   fo.steps = a.steps;
   const Verification vr = verify(p, fo);
@@ -93,7 +95,8 @@ int verify_command(const DesignArgs& a) {
 int generate_command(const DesignArgs& a) {
   Prepared& p = prepared(a);
   if (int rc = report_violations(p, a.allow_invalid)) return rc;
-  build(p, true);
+  TerminalProgress progress;
+  build(p, &progress);
   const Generated g = generate(p, {a.out, a.standalone, a.force, parameter_set_profiles()});
   for (const auto& f : g.files) std::printf("wrote %s\n", f.c_str());
   if (g.files.empty()) std::printf("%s and the files beside it are up to date\n", g.scad.c_str());
@@ -112,7 +115,8 @@ int render_command(const DesignArgs& a) {
   o.standalone = a.standalone;
   o.force = a.force;
   o.profiles = parameter_set_profiles();
-  o.progress = !a.quiet;
+  TerminalProgress progress(a.quiet);
+  o.progress = &progress;
   o.slice = a.slice;
   o.verify = a.verify;
   o.previews = a.previews || a.frames > 0;
@@ -122,7 +126,7 @@ int render_command(const DesignArgs& a) {
   if (a.engine == "auto" && !a.quiet) std::fprintf(stderr, "popup90: engine auto: %s\n", o.engine.c_str());
   Prepared& p = prepared(a);
   if (int rc = report_violations(p, a.allow_invalid)) return rc;
-  build(p, !a.quiet);
+  build(p, &progress);
   const RenderResult r = render(p, o);
   if (p.target) {
     const auto& st = p.program.stats;

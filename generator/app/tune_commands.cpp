@@ -10,6 +10,7 @@
 #include "popup90/model/profiles.hpp"
 #include "popup90/pipeline/calibrate.hpp"
 #include "popup90/pipeline/pipeline.hpp"
+#include "terminal.hpp"
 
 namespace popup90::cli {
 
@@ -62,7 +63,8 @@ int calibrate(const CalibrateArgs& a) {
   o.force = a.force;
   o.preview = a.preview;
   o.slice = a.slice;
-  o.progress = !a.quiet;
+  TerminalProgress progress(a.quiet);
+  o.progress = &progress;
   const CalibrateResult r = calibrate(plate, o);
   const auto size = plate.size();
   const auto Ts = plate.T.values(), gs = plate.g_f.values();

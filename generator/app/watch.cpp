@@ -18,6 +18,7 @@
 #include "popup90/base/output_set.hpp"
 #include "popup90/model/profiles.hpp"
 #include "popup90/pipeline/pipeline.hpp"
+#include "terminal.hpp"
 
 namespace fs = std::filesystem;
 
@@ -62,7 +63,7 @@ Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overr
   const auto t0 = std::chrono::steady_clock::now();
   try {
     // Freed at the end of each update: a watch session runs for hours.
-    auto p = std::make_unique<Prepared>(prepare(a.design, overrides, false, Upto::checks));
+    auto p = std::make_unique<Prepared>(prepare(a.design, overrides, nullptr, Upto::checks));
     u.name = p->design.name;
     if (p->target) u.target = p->target_info.path;
     u.lines = violation_lines(a.design, p->violations);
@@ -72,7 +73,8 @@ Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overr
       u.rc = kViolations;
       return u;
     }
-    build(*p, isatty(STDERR_FILENO));
+    TerminalProgress progress;
+    build(*p, &progress);
     std::string warning;
     const std::vector<Profile> profiles = profiles_for_parameter_sets(&warning);
     if (!warning.empty())

@@ -50,7 +50,7 @@ inline Mesh openscad_render(const std::string& scad, const std::string& stl, con
   std::vector<std::string> args{"-o", stl, "--export-format", "binstl"};
   for (const auto& d : defs) args.insert(args.end(), {"-D", d});
   args.push_back(scad);
-  const OpenscadRun r = run_openscad(find_openscad(""), args, false);
+  const OpenscadRun r = run_openscad(find_openscad(""), args);
   INFO(r.log);
   REQUIRE(r.exit_code == 0);
   for (const auto& p : r.problems) FAIL_CHECK("openscad: " << p);

@@ -225,7 +225,7 @@ TEST_CASE("tune: a profile round-trips and changes the generated parameters and 
   const std::string s = (plain / "single.scad").string();
   std::vector<std::string> args{"-o", fs::absolute("by_set.stl").string(), "-p", sets.string(), "-P", "eTPU-95A@0.4mm",
                                 s};
-  const OpenscadRun r = run_openscad(find_openscad(""), args, false);
+  const OpenscadRun r = run_openscad(find_openscad(""), args);
   INFO(r.log);
   REQUIRE(r.exit_code == 0);
   const double by_set = analyze(read_stl("by_set.stl")).volume;

@@ -41,6 +41,7 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
   os.timeout = o.timeout;
 
   CalibrateResult r;
+  Progress& progress = or_silent(o.progress);
   r.scad = out.final_path("calibrate.scad");
   r.stl = out.final_path("calibrate.stl");
   r.openscad_version = os.label();
@@ -48,11 +49,9 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
     write_file_atomic(out.staged("popup90.scad"), scad_library_file());
     const std::string scad = out.staged("calibrate.scad"), stl = out.staged("calibrate.stl");
     write_file_atomic(scad, emit_calibration_scad(p));
-    if (o.progress)
-      std::fprintf(stderr, "popup90: rendering %s (%zu pieces) with %s\n", r.scad.c_str(), p.pieces(),
-                   r.openscad_version.c_str());
+    progress.say("rendering " + r.scad + " (" + std::to_string(p.pieces()) + " pieces) with " + r.openscad_version);
     const Mesh mesh =
-        as_stored(render_to_mesh(os, scad, {}, out.scratch("calibrate.openscad.stl"), o.progress, &r.seconds));
+        as_stored(render_to_mesh(os, scad, {}, out.scratch("calibrate.openscad.stl"), &progress, &r.seconds));
     r.report = analyze(mesh);
     const auto fail = [&](const std::string& why) { throw Error(r.stl + ": " + why + "; not written"); };
     if (!r.report.closed_manifold()) fail("the plate is not closed and manifold: " + r.report.summary());
@@ -64,13 +63,13 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
       fail("the plate does not fit the bed");
     write_stl_binary(stl, mesh);
     if (o.slice) {
-      if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");
+      progress.say("slicing with prusa-slicer");
       r.slice = slice_with_prusa(stl, out.staged("calibrate.gcode"), o.timeout);
       r.slice->estimate.gcode = out.final_path("calibrate.gcode");
     }
     if (o.preview) {
       r.png = out.final_path("calibrate.png");
-      if (o.progress) std::fprintf(stderr, "popup90: preview %s\n", r.png.c_str());
+      progress.say("preview " + r.png);
       // Folded part way, so the picture shows what the pieces are for.
       preview_png(scad, out.staged("calibrate.png"), {"-D", "fold=50", "--camera=0,0,0,60,0,30,0"}, o.openscad,
                   o.timeout);

@@ -7,8 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include <unistd.h>
-
 #include "popup90/base/error.hpp"
 #include "popup90/base/files.hpp"
 #include "popup90/base/output_set.hpp"
@@ -51,7 +49,7 @@ void parse_define(const std::string& def, std::map<std::string, double>& overrid
   overrides[name] = v;
 }
 
-Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides, bool progress,
+Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides, Progress* progress,
                  Upto upto) {
   Design d = load_design(design_path);
   set_print_values(d.print, overrides);
@@ -84,22 +82,17 @@ Verification verify(const Prepared& p, const FoldCheckOptions& o) {
   return v;
 }
 
-void build(Prepared& p, bool progress) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool tty = progress && isatty(2);
+void build(Prepared& p, Progress* progress) {
+  Progress& pr = or_silent(progress);
   try {
-    p.program =
-        build_program(p.design, p.kin, p.target ? &*p.target : nullptr, &p.engine, [&](const std::string& what) {
-          if (tty)
-            std::fprintf(stderr, "\r\033[K  native: %s, %.1f s", what.c_str(),
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        });
+    p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr, &p.engine,
+                              [&](const std::string& what) { pr.status("native: " + what); });
   } catch (const Error& e) {
-    if (tty) std::fprintf(stderr, "\r\033[K");
+    pr.finish();
     throw Error(p.design.source_path + ": building the pop-up: " + e.what() +
                 (p.target ? " (target " + p.target_info.path + ")" : ""));
   }
-  if (tty) std::fprintf(stderr, "\r\033[K");
+  pr.finish();
 }
 
 namespace {
@@ -285,6 +278,7 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
 
   RenderResult r;
   r.engine = os ? os->label() : o.engine;
+  Progress& progress = or_silent(o.progress);
   try {
     const std::string scad = stage_scad_files(out, p, go);
     const std::string staged_stl = out.staged(stl.filename().string());
@@ -294,13 +288,9 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
       // The builder's engine already evaluated most of the print, at the parameters prepare()
       // applied the -D overrides to.
       p.engine->rebind(p.program);
-      const bool tty = o.progress && isatty(2);
-      mesh = as_stored(p.engine->print([&](size_t done, size_t total) {
-        if (tty)
-          std::fprintf(stderr, "\r\033[K  native: patch %zu of %zu, %.1f s", done, total,
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      }));
-      if (tty) std::fprintf(stderr, "\r\033[K");
+      mesh = as_stored(
+          p.engine->print([&](size_t done, size_t total) { progress.status("native: patches", done, total); }));
+      progress.finish();
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       validate(mesh, o, r);
     } else {
@@ -309,10 +299,8 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
       std::snprintf(th, sizeof th, "theta=%.6g", o.theta);
       args.insert(args.end(), {"-D", th});
       for (const auto& d : o.defines) args.insert(args.end(), {"-D", d});
-      if (o.progress)
-        std::fprintf(stderr, "popup90: rendering %s (%s) with %s\n", out.final_path(p.design.name + ".scad").c_str(),
-                     o.part.c_str(), r.engine.c_str());
-      mesh = as_stored(render_to_mesh(*os, scad, args, out.scratch(stem + ".openscad.stl"), o.progress, &r.seconds));
+      progress.say("rendering " + out.final_path(p.design.name + ".scad") + " (" + o.part + ") with " + r.engine);
+      mesh = as_stored(render_to_mesh(*os, scad, args, out.scratch(stem + ".openscad.stl"), &progress, &r.seconds));
       validate(mesh, o, r);
       check_against_native(p, o, r);
     }
@@ -325,20 +313,20 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
       if (p.target) in.bodies90 = posed_bodies(p, 90);
       FabricationReport rep = make_report(in, mesh, r.engine, stl.filename().string());
       if (o.verify) {
-        if (o.progress) std::fprintf(stderr, "popup90: fold check (180 to 90 degrees) and printability\n");
+        progress.say("fold check (180 to 90 degrees) and printability");
         r.verification = Verification{fold_check(p), check_printability(p.kin, p.design.print, mesh)};
         rep.fold = r.verification->fold;
         rep.printability = r.verification->print;
       }
       if (o.slice) {
-        if (o.progress) std::fprintf(stderr, "popup90: slicing with prusa-slicer\n");
+        progress.say("slicing with prusa-slicer");
         const SliceRun sr = slice_with_prusa(staged_stl, staged(".gcode"), o.timeout);
         rep.slice = sr.estimate;
         rep.slice->gcode = stem + ".gcode";
         r.slicer_problems = sr.problems;
       }
       if (o.previews)
-        for (const auto& png : write_previews(scad, staged_stl, {o.openscad, o.frames, o.progress, o.timeout}))
+        for (const auto& png : write_previews(scad, staged_stl, {o.openscad, o.frames, &progress, o.timeout}))
           r.pngs.push_back(out.final_path(fs::path(png).filename().string()));
       write_file_atomic(staged(".report.md"), to_markdown(rep));
       write_file_atomic(staged(".report.json"), to_json(rep));

@@ -63,7 +63,7 @@ std::vector<std::string> write_previews(const std::string& scad, const std::stri
   const std::string name = fs::path(stl).stem().string();
   auto path = [&](const std::string& suffix) { return (dir / (name + suffix)).string(); };
   auto tell = [&](const std::string& what) {  // by name: it is drawn in a staging folder
-    if (o.progress) std::fprintf(stderr, "popup90: preview %s\n", fs::path(what).filename().c_str());
+    or_silent(o.progress).say("preview " + fs::path(what).filename().string());
   };
   std::vector<std::string> out;
   const std::string folded = "--camera=0,0,0,65,0,25,0";

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "popup90/base/process.hpp"
+#include "popup90/base/progress.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/model/plate.hpp"
 #include "popup90/model/profiles.hpp"
@@ -18,12 +19,12 @@ namespace popup90 {
 
 struct CalibrateOptions {
   std::string out_dir;
-  std::string openscad;           // explicit binary, or "" for PATH
-  std::vector<Profile> profiles;  // offered as Customizer parameter sets (calibrate.json)
-  bool force = false;             // overwrite a calibrate.scad the user edited
-  bool preview = false;           // also calibrate.png
-  bool slice = false;             // also calibrate.gcode (PrusaSlicer, templates/prusaslicer-tpu.ini)
-  bool progress = true;
+  std::string openscad;                  // explicit binary, or "" for PATH
+  std::vector<Profile> profiles;         // offered as Customizer parameter sets (calibrate.json)
+  bool force = false;                    // overwrite a calibrate.scad the user edited
+  bool preview = false;                  // also calibrate.png
+  bool slice = false;                    // also calibrate.gcode (PrusaSlicer, templates/prusaslicer-tpu.ini)
+  Progress* progress = nullptr;          // what it is doing (null: nobody is told)
   double timeout = kDefaultToolTimeout;  // seconds each tool may run (0: no limit)
 };
 struct CalibrateResult {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "popup90/base/process.hpp"
+#include "popup90/base/progress.hpp"
 #include "popup90/csg/csg.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/model/constraints.hpp"
@@ -33,12 +34,11 @@ struct Prepared {
 };
 enum class Upto { checks, program };
 // Loads the design and its target and checks the constraints; with Upto::program also builds the
-// CSG program (the generator's decisions). `progress`: a status line on stderr while the geometry
-// is built (only where stderr is a terminal).
+// CSG program (the generator's decisions), telling `progress` (null: nobody) what it builds.
 Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {},
-                 bool progress = false, Upto upto = Upto::program);
+                 Progress* progress = nullptr, Upto upto = Upto::program);
 // Builds p.program (what prepare does with Upto::program).
-void build(Prepared& p, bool progress = false);
+void build(Prepared& p, Progress* progress = nullptr);
 
 struct GenerateOptions {
   std::string out_dir;
@@ -73,8 +73,8 @@ struct RenderOptions {
                                      // also be given to prepare(), whose geometry the native engine renders
   bool standalone = false;
   bool force = false;
-  std::vector<Profile> profiles;  // as GenerateOptions::profiles
-  bool progress = true;
+  std::vector<Profile> profiles;         // as GenerateOptions::profiles
+  Progress* progress = nullptr;          // what the render is doing (null: nobody is told)
   bool verify = false;                   // print part: run the fold check into the report
   bool slice = false;                    // print part: slice with prusa-slicer (NAME.gcode) into the report
   bool previews = false;                 // print part: NAME.folded.png, NAME.135.png, NAME.print.png (openscad)

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "popup90/base/process.hpp"
+#include "popup90/base/progress.hpp"
 #include "popup90/geom/mesh.hpp"
 
 namespace popup90 {
@@ -31,13 +32,13 @@ struct OpenscadRun {
   std::vector<std::string> problems;  // lines with ERROR: or WARNING:
 };
 
-// Runs openscad with `args` (the backend option is added when available). With `progress`, a
-// status line with the elapsed time and openscad's latest stage is kept on stderr.
-OpenscadRun run_openscad(const Openscad& o, std::vector<std::string> args, bool progress);
+// Runs openscad with `args` (the backend option is added when available), telling `progress`
+// (null: nobody) openscad's latest stage as it goes.
+OpenscadRun run_openscad(const Openscad& o, std::vector<std::string> args, Progress* progress = nullptr);
 
 // Renders `scad` with `args` (-D ...) to a mesh, through the temporary binary STL `tmp_stl`
 // (removed afterwards). Error with openscad's problems when it fails, warns or writes nothing.
 Mesh render_to_mesh(const Openscad& o, const std::string& scad, const std::vector<std::string>& args,
-                    const std::string& tmp_stl, bool progress, double* seconds = nullptr);
+                    const std::string& tmp_stl, Progress* progress = nullptr, double* seconds = nullptr);
 
 }  // namespace popup90

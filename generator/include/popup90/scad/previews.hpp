@@ -5,13 +5,14 @@
 #include <vector>
 
 #include "popup90/base/process.hpp"
+#include "popup90/base/progress.hpp"
 
 namespace popup90 {
 
 struct PreviewOptions {
-  std::string openscad;  // explicit binary, or "" for PATH
-  int frames = 0;        // > 1: also NAME.fold_000.png ... from 180° to 90°
-  bool progress = false;
+  std::string openscad;                  // explicit binary, or "" for PATH
+  int frames = 0;                        // > 1: also NAME.fold_000.png ... from 180° to 90°
+  Progress* progress = nullptr;          // told which picture is drawn
   double timeout = kDefaultToolTimeout;  // seconds per picture (0: no limit)
 };
 
