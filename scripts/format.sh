@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v clang-format >/dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang-format >/dev/null; }
-mapfile -t files < <(git ls-files '*.cpp' '*.hpp')
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp')  # new files too
 if [ "${1:-}" = "--check" ]; then
   bad=()
   for f in "${files[@]}"; do clang-format "$f" | cmp -s "$f" - || bad+=("$f"); done
