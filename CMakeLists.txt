@@ -15,6 +15,8 @@ set(POPUP90_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "shared/ folde
 option(POPUP90_SANITIZE "build with -fsanitize=address,undefined" OFF)
 if(POPUP90_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # At -O1 GCC 12 reports CGAL's lazy-kernel converters as maybe-uninitialized: noise.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

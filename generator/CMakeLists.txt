@@ -47,13 +47,13 @@ popup90_layer(model
           src/model/kinematics.cpp src/model/plate.cpp src/model/profiles.cpp src/model/prototype_layout.cpp
           src/model/target_mesh.cpp
   PUBLIC popup90_geom PRIVATE CGAL::CGAL)
-popup90_layer(csg SOURCES src/csg/csg.cpp PUBLIC popup90_model)
+popup90_layer(csg SOURCES src/csg/csg.cpp src/csg/node_key.cpp PUBLIC popup90_model)
 popup90_layer(native SOURCES src/native/native_engine.cpp PUBLIC popup90_csg PRIVATE CGAL::CGAL PkgConfig::polyclipping)
 popup90_layer(scad
   SOURCES src/scad/calibration_scad.cpp src/scad/openscad_runner.cpp src/scad/previews.cpp src/scad/scad_emitter.cpp
   PUBLIC popup90_csg PRIVATE popup90_resources)
 popup90_layer(verify SOURCES src/verify/fold_check.cpp src/verify/printability.cpp PUBLIC popup90_model PRIVATE CGAL::CGAL)
-popup90_layer(build SOURCES src/build/builder.cpp PUBLIC popup90_csg popup90_native)
+popup90_layer(build SOURCES src/build/builder.cpp PUBLIC popup90_csg)
 popup90_layer(products
   SOURCES src/products/report.cpp src/products/slicer.cpp src/products/svg.cpp src/products/threemf.cpp
   PUBLIC popup90_csg popup90_verify PRIVATE PkgConfig::libzip popup90_resources)

@@ -10,16 +10,20 @@ shared=${POPUP90_SHARED:-../shared}
 [ -f "$shared/data/reference/bunny_layout.txt" ] ||
   echo "note: the prototype's reference data is not at $shared/data/reference: reference tests will be SKIPPED"
 if [ "${1:-}" = "--sanitize" ]; then
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON -DPOPUP90_SANITIZE=ON >/dev/null
+  # -O1 -g1 (line tables): what the sanitizers recommend, and the CGAL translation units compile
+  # in a quarter of RelWithDebInfo's time (native_engine.cpp: 182 s instead of ~700 s).
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DBUILD_TESTING=ON \
+    -DPOPUP90_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
   bash scripts/make_targets.sh
   # Leaks are errors too; the prepared design the CLI keeps until exit stays reachable.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  # The fold check of every example (and of the bunny, torus and tower at other g_f) and the
-  # openscad/wasm agreement run unsanitized above; under the sanitizers they would take most of
-  # CI's time for code the other tests cover (verify.caught, verify.printability, tutorial).
+  # The fold check of every example (and of the bunny, torus and tower at other g_f), the
+  # openscad/wasm agreement and the README tutorial run unsanitized above; under the sanitizers
+  # they would take most of CI's time (the tutorial alone 318 s) for code the other tests cover
+  # (verify.caught, verify.printability, unit.edit, watch, render.*).
   ctest --test-dir build-asan -j "$(nproc)" --output-on-failure --no-tests=error \
-    -E "verify.examples|verify.narrow_gap|verify.deterministic|targets.engines"
+    -E "verify.examples|verify.narrow_gap|verify.deterministic|targets.engines|tutorial"
   exit
 fi
 bash scripts/build.sh

@@ -4,7 +4,7 @@ set(TEST_DEFS POPUP90_SOURCE_DIR="${CMAKE_SOURCE_DIR}" POPUP90_SHARED_DIR="${POP
 
 add_executable(popup90_unit unit/main.cpp unit/test_kinematics.cpp unit/test_design_json.cpp
                             unit/test_constraints.cpp unit/test_csg_mesh.cpp unit/test_target.cpp
-                            unit/test_design_edit.cpp unit/test_tune.cpp unit/test_files.cpp)
+                            unit/test_design_edit.cpp unit/test_tune.cpp unit/test_files.cpp unit/test_node_keys.cpp)
 target_link_libraries(popup90_unit PRIVATE popup90_core doctest::doctest)
 target_compile_definitions(popup90_unit PRIVATE ${TEST_DEFS})
 foreach(suite kinematics design constraints csg mesh target edit tune files)

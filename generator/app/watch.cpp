@@ -58,7 +58,10 @@ struct Update {
   int rc = kBadInput;  // of this update: 0 written, 1 violations, 2 bad input
 };
 
-Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overrides) {
+// `engine` carries the solids of the last update to the next: an edit re-evaluates only the nodes
+// it changed (csg/node_key.hpp).
+Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overrides,
+                  std::shared_ptr<NativeEngine>& engine) {
   Update u;
   const auto t0 = std::chrono::steady_clock::now();
   try {
@@ -74,7 +77,9 @@ Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overr
       return u;
     }
     TerminalProgress progress;
-    build(*p, &progress);
+    build(*p, &progress, engine);
+    engine = p->engine;
+    engine->forget_unused();
     std::string warning;
     const std::vector<Profile> profiles = profiles_for_parameter_sets(&warning);
     if (!warning.empty())
@@ -106,6 +111,7 @@ int watch(const WatchArgs& a) {
   std::string target;
   const auto pause = std::chrono::duration<double>(a.interval);
   int rc = 0;
+  std::shared_ptr<NativeEngine> engine;
   for (int updates = 0; a.count == 0 || updates < a.count;) {
     const Stamp ds = stamp(a.design), ts = target.empty() ? Stamp{0, -1} : stamp(target);
     if (ds == design_seen && ts == target_seen) {
@@ -116,7 +122,7 @@ int watch(const WatchArgs& a) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (stamp(a.design) != ds) continue;
     design_seen = ds;
-    const Update u = regenerate(a, overrides);
+    const Update u = regenerate(a, overrides, engine);
     if (!u.target.empty()) target = u.target;
     target_seen = target.empty() ? Stamp{0, -1} : stamp(target);
     for (const auto& l : u.lines) std::printf("[%s] %s\n", now().c_str(), terminal_text(l).c_str());

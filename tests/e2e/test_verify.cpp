@@ -124,7 +124,7 @@ TEST_CASE("verify: a body forced into a neighbour is caught") {
   const ComponentGeometry& c = p.kin.component(1);
   std::vector<PatchBody> bodies;
   for (size_t i = 0; i < p.program.patches.size(); ++i)
-    bodies.push_back({p.program.patches[i].ref, p.engine->eval_patch(i).mesh()});
+    bodies.push_back({p.program.patches[i].ref, p.engine->eval(p.program, p.program.patches[i].body).mesh()});
   const PatchRef v{1, PatchKind::vertical};
   const double y0 = c.vfold.origin.y, zmid = c.vfold.origin.z + c.a / 2;
   for (auto& b : bodies) {

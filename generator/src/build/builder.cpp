@@ -19,8 +19,8 @@
 #include <map>
 
 #include "popup90/base/error.hpp"
+#include "popup90/csg/geometry.hpp"
 #include "popup90/geom/projection.hpp"
-#include "popup90/native/native_engine.hpp"
 
 namespace popup90 {
 
@@ -41,25 +41,10 @@ bool contains(const Rect& outer, const Rect& inner) {
   return inner.x0 >= outer.x0 && inner.x1 <= outer.x1 && inner.y0 >= outer.y0 && inner.y1 <= outer.y1;
 }
 
-// x intervals covered by the solid, merged.
-std::vector<std::pair<double, double>> x_cover(const Solid& s) {
-  std::vector<std::pair<double, double>> iv;
-  for (const Solid& c : s.components()) iv.emplace_back(c.bbox().min.x, c.bbox().max.x);
-  std::sort(iv.begin(), iv.end());
-  std::vector<std::pair<double, double>> out;
-  for (auto& i : iv) {
-    if (!out.empty() && i.first <= out.back().second + 1e-9)
-      out.back().second = std::max(out.back().second, i.second);
-    else
-      out.push_back(i);
-  }
-  return out;
-}
-
 class Builder {
  public:
-  Builder(const Design& d, const Kinematics& k, const Mesh* target)
-      : d_(d), k_(k), target_(target), engine_(std::make_shared<NativeEngine>(prog_, d.print, target)), eng_(*engine_) {
+  Builder(const Design& d, const Kinematics& k, const Mesh* target, csg::Geometry* geometry)
+      : d_(d), k_(k), target_(target), geo_(geometry) {
     prog_.name = d.name;
     prog_.defaults = d.print;
     prog_.card = k.card();
@@ -79,7 +64,7 @@ class Builder {
       std::vector<std::pair<double, double>> ranges;
       for (const auto& c : k_.components())
         if (c.id != 0) ranges.emplace_back(c.x0, c.x1);
-      eng_.plan_target_crops(ranges);
+      geo_->plan_target(ranges);
       for (size_t i = 2; i < prog_.patches.size(); ++i) {
         tell("trimming patch " + std::to_string(i - 1) + " of " + std::to_string(prog_.patches.size() - 2));
         trim(prog_.patches[i]);
@@ -136,14 +121,8 @@ class Builder {
   const Design& d_;
   const Kinematics& k_;
   const Mesh* target_;
+  csg::Geometry* geo_;  // answers the decisions (with a target)
   csg::Program prog_;
-  std::shared_ptr<NativeEngine> engine_;
-  NativeEngine& eng_;
-
- public:
-  std::shared_ptr<NativeEngine> engine() const { return engine_; }
-
- private:
   double top_ = 1;
   std::map<std::string, bool> trimmed_;  // module name -> trimmed (else rectangle)
   std::map<std::string, NodeP> relief_;  // patch module -> relief node (90° frame)
@@ -233,21 +212,22 @@ class Builder {
                                  ": its slab at 90° intersected with the target; hinge webs kept whole.",
                              csg::unite({cut, webs})});
     trim_[s.module] = {slab90, webs};
-    const Solid flat = eng_.eval(csg::to_flat(s.ref.kind, s.pivot, cut));
+    const NodeP flat = csg::to_flat(s.ref.kind, s.pivot, cut);
+    const size_t pieces = geo_->pieces(prog_, flat).size();
     const PrintParams& p = d_.print;
     std::string why;
     double concave_len = 0, convex_len = 0;
-    if (flat.empty()) {
+    if (pieces == 0) {
       why = "the target does not reach the slab";
-    } else if (const size_t n = flat.components().size(); n > 1) {
+    } else if (const size_t n = pieces; n > 1) {
       why = "trimming splits it into " + std::to_string(n) + " pieces";
     } else {
       // Hinge zones: the web layer next to the concave fold and at the convex fold.
       const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
       const ComponentGeometry& sg = k_.component(sup.component);
       auto zone = [&](double ya, double yb) {
-        const Solid z = eng_.box({{cg.x0 - 1, std::min(ya, yb), -p.T_f - kEps}, {cg.x1 + 1, std::max(ya, yb), kEps}});
-        return x_cover(eng_.intersect(flat, z));
+        return geo_->x_cover(prog_, flat,
+                             {{cg.x0 - 1, std::min(ya, yb), -p.T_f - kEps}, {cg.x1 + 1, std::max(ya, yb), kEps}});
       };
       double concave = 0, convex = 0, shortest = 1e9;
       concave_len = 0;
@@ -347,14 +327,15 @@ class Builder {
                              parts.size() == 1 ? parts[0] : csg::subtract(parts)});
     prog_.modules.push_back({name, "Relief of " + patch_name(r) + ": its sweep region within the target.",
                              csg::intersect({csg::call(sweep), csg::target_node()})});
-    const Solid relief = eng_.eval(csg::call(name));
-    if (relief.empty()) {
+    const NodeP relief = csg::call(name);
+    if (geo_->pieces(prog_, relief).empty()) {
       prog_.modules.resize(prog_.modules.size() - 2);
       return;
     }
-    prog_.stats.relief_volume += relief.volume();
+    const double volume = geo_->volume(prog_, relief);
+    prog_.stats.relief_volume += volume;
     for (auto& s : prog_.patches)
-      if (s.ref == r) s.relief_volume = relief.volume();
+      if (s.ref == r) s.relief_volume = volume;
     relief_["patch_" + short_name(r)] = csg::call(name);
     sweep_["patch_" + short_name(r)] = csg::call(sweep);
   }
@@ -378,10 +359,9 @@ class Builder {
 
   // "": the patch body is one piece, or only loose islands; else why it is split.
   std::string split_reason(const csg::PatchSolid& s) {
-    const auto pieces = eng_.eval(s.body).components();
+    const auto pieces = geo_->pieces(prog_, s.body);
     if (pieces.size() <= 1) return "";
-    for (const Solid& piece : pieces) {
-      const Box3 b = piece.bbox();
+    for (const Box3& b : pieces) {
       if (reaches(s.ref, b, false) && !reaches(s.ref, b, true))
         return "the cut-outs of its children split it: a piece hangs on its convex fold only";
     }
@@ -420,7 +400,7 @@ class Builder {
     // a good part of bunny00's build.
     auto& shadow = shadow_[sp->module];
     if (shadow.empty())
-      shadow = project_up(eng_.eval(csg::to_flat(sup.kind, sp->pivot, csg::call("trimmed_" + short_name(sup)))).mesh());
+      shadow = geo_->shadow(prog_, csg::to_flat(sup.kind, sp->pivot, csg::call("trimmed_" + short_name(sup))));
     const auto cover = x_cover_in_strip(shadow, lo - 1, hi + 1, ya, yb);
     double x = lo;
     auto gap = [&](double a, double b) {
@@ -475,7 +455,7 @@ class Builder {
         // One node per component, shared by all its ancestors: the engine evaluates it once.
         NodeP& cut = outline_cut_[dg.id];
         if (!cut) {
-          const auto fill = eng_.outline_holes(csg::outline_cut(band, outline, top_, ""));
+          const auto fill = geo_->outline_holes(prog_, csg::outline_cut(band, outline, top_, ""));
           cut =
               csg::outline_cut(band, outline, top_,
                                "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
@@ -499,22 +479,20 @@ class Builder {
 
   // Pieces that do not reach the patch's concave end are removed (SPEC §4.6).
   void remove_islands(csg::PatchSolid& s) {
-    const Solid body = eng_.eval(s.body);
-    const auto pieces = body.components();
+    const auto pieces = geo_->pieces(prog_, s.body);
     if (pieces.size() <= 1) return;
     std::vector<NodeP> parts{s.body};
-    Solid kept;
+    std::vector<size_t> kept;
     std::vector<Box3> islands;
-    for (const Solid& piece : pieces) {
-      const Box3 b = piece.bbox();
-      if (reaches(s.ref, b, true))
-        kept = eng_.unite(kept, piece);
+    for (size_t i = 0; i < pieces.size(); ++i) {
+      if (reaches(s.ref, pieces[i], true))
+        kept.push_back(i);
       else
-        islands.push_back(b);
+        islands.push_back(pieces[i]);
     }
     for (const Box3& b : islands) {
       const Box3 grown{b.min - Vec3(kEps), b.max + Vec3(kEps)};
-      if (!eng_.intersect(kept, eng_.box(grown)).empty()) {
+      if (geo_->pieces_meet(prog_, s.body, kept, grown)) {
         note(patch_name(s.ref) + ": an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) +
              "] is kept: its box overlaps the hinged part");
         continue;
@@ -531,14 +509,12 @@ class Builder {
 
 }  // namespace
 
-csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target,
-                           std::shared_ptr<NativeEngine>* engine,
+csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target, csg::Geometry* geometry,
                            const std::function<void(const std::string&)>& progress) {
-  Builder b(d, k, target);
+  if (target && !geometry) throw Error("internal: a pop-up with a target is built with a geometry oracle");
+  Builder b(d, k, target, geometry);
   b.progress = progress;
-  csg::Program prog = b.run();
-  if (engine) *engine = b.engine();
-  return prog;
+  return b.run();
 }
 
 }  // namespace popup90

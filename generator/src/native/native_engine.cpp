@@ -21,6 +21,7 @@
 #include <polyclipping/clipper.hpp>
 
 #include "popup90/base/error.hpp"
+#include "popup90/csg/node_key.hpp"
 #include "popup90/geom/projection.hpp"
 
 namespace popup90 {
@@ -248,13 +249,30 @@ ESM subtract_all(const ESM& a, std::vector<const ESM*> cuts) {
 }  // namespace
 
 struct NativeEngine::State {
-  const csg::Program* prog;
   PrintParams params;
+  Mesh target_mesh;  // as given (serves() compares it)
   ESM target;
   bool has_target = false;
-  std::map<std::string, Solid> modules;
-  std::map<const csg::Node*, std::pair<csg::NodeP, Solid>> cache;  // holds the node: its address stays unique
-  std::map<std::pair<double, double>, ESM> crops;                  // x range -> target within it
+  // Solids by node content, with the forget_unused() round that last used them.
+  struct Entry {
+    Solid solid;
+    std::shared_ptr<const std::vector<Solid>> pieces;  // its connected pieces, once asked
+    uint64_t used = 0;
+  };
+  std::unordered_map<csg::Key, Entry, csg::KeyHash> cache;
+  uint64_t round = 1;
+  std::map<std::pair<double, double>, ESM> crops;  // x range -> target within it
+
+  // One question about one program: its node keys, and its modules by name.
+  struct Request {
+    const csg::Program& prog;
+    csg::NodeKeys keys{prog};
+  };
+  Entry& entry(Request& rq, const csg::NodeP& n);
+  Solid eval(Request& rq, const csg::NodeP& n) { return entry(rq, n).solid; }
+  const std::vector<Solid>& pieces(Request& rq, const csg::NodeP& n);
+  ClipperLib::Paths outline_rings(Request& rq, const csg::Node& n);
+  ESM component_body(Request& rq, const csg::PatchSolid& a, const csg::PatchSolid& b);
 
   // The target cut to an x range around `b` (all of it when the range is most of it). Every
   // region a patch meets the target in lies within its component's x range, so X ∩ target =
@@ -302,16 +320,31 @@ struct NativeEngine::State {
   }
 };
 
-NativeEngine::NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target)
-    : st_(new State{&prog, params, {}, target != nullptr, {}, {}, {}}) {
+NativeEngine::NativeEngine(const PrintParams& params, const Mesh* target) : st_(new State) {
+  st_->params = params;
   if (target) {
+    st_->has_target = true;
+    st_->target_mesh = *target;
     std::vector<ESM::Vertex_index> vs;
     for (const auto& v : target->vertices) vs.push_back(st_->target.add_vertex(P3(v.x, v.y, v.z)));
     for (const auto& t : target->triangles) st_->target.add_face(vs[t[0]], vs[t[1]], vs[t[2]]);
   }
 }
 NativeEngine::~NativeEngine() = default;
-void NativeEngine::rebind(const csg::Program& prog) { st_->prog = &prog; }
+
+bool NativeEngine::serves(const PrintParams& p, const Mesh* target) const {
+  const PrintParams& q = st_->params;
+  if (p.T != q.T || p.T_f != q.T_f || p.g != q.g || p.g_f != q.g_f) return false;
+  if (!target) return !st_->has_target;
+  return st_->has_target && target->vertices == st_->target_mesh.vertices &&
+         target->triangles == st_->target_mesh.triangles;
+}
+
+size_t NativeEngine::forget_unused() {
+  std::erase_if(st_->cache, [&](const auto& kv) { return kv.second.used < st_->round; });
+  st_->round++;
+  return st_->cache.size();
+}
 
 namespace {
 // Exact pose: flat <-> 90°. All arithmetic on exact numbers, so to_flat(to_folded(p)) == p and
@@ -331,26 +364,17 @@ EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_f
 }
 }  // namespace
 
-Solid NativeEngine::unite(const Solid& a, const Solid& b) const {
-  return wrap(boolean(a.impl().m, b.impl().m, Bool::unite));
-}
-Solid NativeEngine::intersect(const Solid& a, const Solid& b) const {
-  return wrap(boolean(a.impl().m, b.impl().m, Bool::intersect));
-}
-Solid NativeEngine::subtract(const Solid& a, const Solid& b) const {
-  return wrap(boolean(a.impl().m, b.impl().m, Bool::subtract));
-}
-Solid NativeEngine::box(const Box3& b) const {
-  return wrap(box_mesh(b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z));
-}
+namespace {
+Solid box_solid(const Box3& b) { return wrap(box_mesh(b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z)); }
+}  // namespace
 
 // The 2D outline of an outline cut: projection of its solids, offset by g (miter, as OpenSCAD's
 // offset(delta)), with its fill polygons, within the band.
-ClipperLib::Paths NativeEngine::outline_rings(const csg::Node& n) {
-  const PrintParams& p = st_->params;
+ClipperLib::Paths NativeEngine::State::outline_rings(Request& rq, const csg::Node& n) {
+  const PrintParams& p = params;
   ClipperLib::Clipper proj;
   for (const auto& k : n.kids)
-    for (const Ring& ring : project_up(eval(k).mesh())) proj.AddPath(to_path(ring), ClipperLib::ptSubject, true);
+    for (const Ring& ring : project_up(eval(rq, k).mesh())) proj.AddPath(to_path(ring), ClipperLib::ptSubject, true);
   ClipperLib::Paths outline, grown, kept;
   proj.Execute(ClipperLib::ctUnion, outline, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
@@ -369,54 +393,44 @@ ClipperLib::Paths NativeEngine::outline_rings(const csg::Node& n) {
   return kept;
 }
 
-std::vector<std::vector<std::array<double, 2>>> NativeEngine::outline_holes(const csg::NodeP& n) {
-  std::vector<Poly2> out;
-  for (auto p : outline_rings(*n)) {
-    if (ClipperLib::Orientation(p)) continue;
-    // Grown by 0.02 mm into the ring (which is cut anyway): another engine's offset of the same
-    // outline differs by its rounding, and must not leave a sliver of the hole uncovered.
-    ClipperLib::ReversePath(p);
-    ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
-    off.AddPath(p, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-    ClipperLib::Paths grown;
-    off.Execute(grown, 0.02 * kClip);
-    for (const auto& g : grown) out.push_back(from_path(g));
-  }
-  return out;
-}
-
-Solid NativeEngine::eval(const csg::NodeP& np) {
+NativeEngine::State::Entry& NativeEngine::State::entry(Request& rq, const csg::NodeP& np) {
   using Op = csg::Node::Op;
   const csg::Node& n = *np;
-  if (n.op == Op::call) {
-    auto it = st_->modules.find(n.name);
-    if (it != st_->modules.end()) return it->second;
-    for (const auto& m : st_->prog->modules)
-      if (m.name == n.name) return st_->modules[n.name] = eval(m.body);
-    throw Error("native engine: no module " + n.name);
+  const csg::Key key = rq.keys(np);
+  if (auto it = cache.find(key); it != cache.end()) {
+    it->second.used = round;
+    return it->second;
   }
-  if (auto it = st_->cache.find(&n); it != st_->cache.end()) return it->second.second;
-  const PrintParams& p = st_->params;
+  if (n.op == Op::call) {  // the body's solid, shared
+    const Solid body = eval(rq, rq.keys.body(n.name));
+    Entry& e = cache[key];
+    e.solid = body;
+    e.used = round;
+    return e;
+  }
+  const PrintParams& p = params;
   ESM r;
   switch (n.op) {
+    case Op::call:
+      break;  // above
     case Op::intersect:
-      if (st_->has_target &&
+      if (has_target &&
           std::any_of(n.kids.begin(), n.kids.end(), [](const csg::NodeP& k) { return k->op == Op::target; })) {
         bool first = true;
         for (const auto& k : n.kids) {
           if (k->op == Op::target) continue;
-          const ESM& m = eval(k).impl().m;
+          const ESM& m = eval(rq, k).impl().m;
           r = first ? m : boolean(r, m, Bool::intersect);
           first = false;
         }
-        if (r.number_of_faces() > 0) r = boolean(r, st_->target_around(PMP::bbox(r)), Bool::intersect);
+        if (r.number_of_faces() > 0) r = boolean(r, target_around(PMP::bbox(r)), Bool::intersect);
         break;
       }
       [[fallthrough]];
     case Op::subtract:
       if (n.kids.size() > 2) {
         std::vector<Solid> keep;  // owns the meshes while they are subtracted
-        for (const auto& k : n.kids) keep.push_back(eval(k));
+        for (const auto& k : n.kids) keep.push_back(eval(rq, k));
         std::vector<const ESM*> cuts;
         for (size_t i = 1; i < keep.size(); ++i) cuts.push_back(&keep[i].impl().m);
         r = subtract_all(keep[0].impl().m, cuts);
@@ -427,7 +441,7 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
       const Bool op = n.op == Op::unite ? Bool::unite : n.op == Op::intersect ? Bool::intersect : Bool::subtract;
       bool first = true;
       for (const auto& k : n.kids) {
-        const ESM& m = eval(k).impl().m;
+        const ESM& m = eval(rq, k).impl().m;
         r = first ? m : boolean(r, m, op);
         first = false;
       }
@@ -448,16 +462,16 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
                    n.box.z1.eval(p));
       break;
     case Op::target:
-      if (!st_->has_target) throw Error("native engine: the design has no target");
-      r = st_->target;
+      if (!has_target) throw Error("native engine: the design has no target");
+      r = target;
       break;
     case Op::to_folded:
     case Op::to_flat:
-      r = eval(n.kids.at(0)).impl().m;
+      r = eval(rq, n.kids.at(0)).impl().m;
       PMP::transform(pose_transform(n.kind, n.pivot, n.op == Op::to_folded), r);
       break;
     case Op::outline_cut: {
-      for (const auto& ring : outline_rings(n)) {
+      for (const auto& ring : outline_rings(rq, n)) {
         if (!ClipperLib::Orientation(ring) || ring.size() < 3) continue;  // holes are filled
         const ESM pr =
             prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
@@ -465,22 +479,85 @@ Solid NativeEngine::eval(const csg::NodeP& np) {
       }
       break;
     }
-    case Op::call:
-      break;  // handled above
   }
-  const Solid out = wrap(std::move(r));
-  st_->cache[&n] = {np, out};
-  return out;
+  Entry& e = cache[key];
+  e.solid = wrap(std::move(r));
+  e.used = round;
+  return e;
 }
 
-void NativeEngine::plan_target_crops(const std::vector<std::pair<double, double>>& x_ranges) {
+const std::vector<Solid>& NativeEngine::State::pieces(Request& rq, const csg::NodeP& n) {
+  Entry& e = entry(rq, n);
+  if (!e.pieces) e.pieces = std::make_shared<const std::vector<Solid>>(e.solid.components());
+  return *e.pieces;
+}
+
+Solid NativeEngine::eval(const csg::Program& prog, const csg::NodeP& n) {
+  State::Request rq{prog};
+  return st_->eval(rq, n);
+}
+
+void NativeEngine::plan_target(const std::vector<csg::Interval>& x_ranges) {
   if (!st_->has_target) return;
   std::vector<State::Range> rs;
   for (const auto& [x0, x1] : x_ranges) rs.push_back(State::range_of(x0, x1));
   st_->plan_crops(rs, st_->target_range());
 }
 
-Solid NativeEngine::eval_patch(size_t i) { return eval(st_->prog->patches.at(i).body); }
+std::vector<Box3> NativeEngine::pieces(const csg::Program& prog, const csg::NodeP& n) {
+  State::Request rq{prog};
+  std::vector<Box3> out;
+  for (const Solid& s : st_->pieces(rq, n)) out.push_back(s.bbox());
+  return out;
+}
+
+double NativeEngine::volume(const csg::Program& prog, const csg::NodeP& n) { return eval(prog, n).volume(); }
+
+std::vector<csg::Interval> NativeEngine::x_cover(const csg::Program& prog, const csg::NodeP& n, const Box3& box) {
+  State::Request rq{prog};
+  const Solid in = wrap(boolean(st_->eval(rq, n).impl().m, box_solid(box).impl().m, Bool::intersect));
+  std::vector<csg::Interval> iv;
+  for (const Solid& c : in.components()) iv.emplace_back(c.bbox().min.x, c.bbox().max.x);
+  std::sort(iv.begin(), iv.end());
+  std::vector<csg::Interval> out;
+  for (auto& i : iv) {
+    if (!out.empty() && i.first <= out.back().second + 1e-9)
+      out.back().second = std::max(out.back().second, i.second);
+    else
+      out.push_back(i);
+  }
+  return out;
+}
+
+bool NativeEngine::pieces_meet(const csg::Program& prog, const csg::NodeP& n, const std::vector<size_t>& which,
+                               const Box3& box) {
+  State::Request rq{prog};
+  const auto& all = st_->pieces(rq, n);
+  ESM kept;
+  for (size_t i : which) kept = boolean(kept, all.at(i).impl().m, Bool::unite);
+  return boolean(kept, box_solid(box).impl().m, Bool::intersect).number_of_faces() > 0;
+}
+
+std::vector<Ring> NativeEngine::shadow(const csg::Program& prog, const csg::NodeP& n) {
+  return project_up(eval(prog, n).mesh());
+}
+
+std::vector<Ring> NativeEngine::outline_holes(const csg::Program& prog, const csg::NodeP& n) {
+  State::Request rq{prog};
+  std::vector<Poly2> out;
+  for (auto p : st_->outline_rings(rq, *n)) {
+    if (ClipperLib::Orientation(p)) continue;
+    // Grown by 0.02 mm into the ring (which is cut anyway): another engine's offset of the same
+    // outline differs by its rounding, and must not leave a sliver of the hole uncovered.
+    ClipperLib::ReversePath(p);
+    ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
+    off.AddPath(p, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+    ClipperLib::Paths grown;
+    off.Execute(grown, 0.02 * kClip);
+    for (const auto& g : grown) out.push_back(from_path(g));
+  }
+  return out;
+}
 
 namespace {
 // A patch body as (positive part) − cuts.
@@ -492,17 +569,18 @@ void split_body(const csg::NodeP& n, csg::NodeP& pos, std::vector<csg::NodeP>& c
     pos = n;
   }
 }
+}  // namespace
 
 // Both patches of a component, united: (A − Ca) ∪ (B − Cb) = (A ∪ B) − Ca − Cb when no cut of one
 // meets the other's positive part (most cuts are shared: the cut-outs of their descendants).
 // Uniting the plain parts first keeps the hinge overlap free of the cut-outs' coincident walls,
 // whose corefinement dominated the print.
-ESM component_body(NativeEngine& e, const csg::PatchSolid& a, const csg::PatchSolid& b) {
+ESM NativeEngine::State::component_body(Request& rq, const csg::PatchSolid& a, const csg::PatchSolid& b) {
   csg::NodeP pa, pb;
   std::vector<csg::NodeP> ca, cb;
   split_body(a.body, pa, ca);
   split_body(b.body, pb, cb);
-  const Solid A = e.eval(pa), B = e.eval(pb);
+  const Solid A = eval(rq, pa), B = eval(rq, pb);
   auto has = [](const std::vector<csg::NodeP>& v, const csg::NodeP& c) {
     return std::find(v.begin(), v.end(), c) != v.end();
   };
@@ -511,34 +589,34 @@ ESM component_body(NativeEngine& e, const csg::PatchSolid& a, const csg::PatchSo
     const CGAL::Bbox_3 bo = PMP::bbox(other.impl().m);
     for (const auto& c : cuts) {
       if (has(others, c)) continue;
-      const Solid m = e.eval(c);
+      const Solid m = eval(rq, c);
       if (!m.empty() && CGAL::do_overlap(PMP::bbox(m.impl().m), bo)) return false;
     }
     return true;
   };
   if (!apart(ca, cb, B) || !apart(cb, ca, A))
-    return boolean(e.eval(a.body).impl().m, e.eval(b.body).impl().m, Bool::unite);
+    return boolean(eval(rq, a.body).impl().m, eval(rq, b.body).impl().m, Bool::unite);
   std::vector<Solid> keep;
-  for (const auto& c : ca) keep.push_back(e.eval(c));
+  for (const auto& c : ca) keep.push_back(eval(rq, c));
   for (const auto& c : cb)
-    if (!has(ca, c)) keep.push_back(e.eval(c));
+    if (!has(ca, c)) keep.push_back(eval(rq, c));
   std::vector<const ESM*> cuts;
   for (const auto& k : keep) cuts.push_back(&k.impl().m);
   return subtract_all(boolean(A.impl().m, B.impl().m, Bool::unite), cuts);
 }
-}  // namespace
 
-Mesh NativeEngine::print(const std::function<void(size_t, size_t)>& progress) {
-  const auto& patches = st_->prog->patches;
+Mesh NativeEngine::print(const csg::Program& prog, const std::function<void(size_t, size_t)>& progress) {
+  State::Request rq{prog};
+  const auto& patches = prog.patches;
   const size_t n = patches.size();
   std::vector<ESM> parts;
   for (size_t i = 0; i < n; ++i) {
     if (progress) progress(i, n);
     if (i + 1 < n && patches[i + 1].ref.component == patches[i].ref.component) {
-      parts.push_back(component_body(*this, patches[i], patches[i + 1]));
+      parts.push_back(st_->component_body(rq, patches[i], patches[i + 1]));
       if (progress) progress(++i, n);
     } else {
-      parts.push_back(eval_patch(i).impl().m);
+      parts.push_back(st_->eval(rq, patches[i].body).impl().m);
     }
   }
   if (progress) progress(n, n);

@@ -67,25 +67,25 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
 
 FoldCheck fold_check(const Prepared& p, const FoldCheckOptions& o) {
   if (!p.engine) throw Error("internal: the design was prepared without a native engine");
-  p.engine->rebind(p.program);
   std::vector<PatchBody> bodies;
-  for (size_t i = 0; i < p.program.patches.size(); ++i)
-    bodies.push_back({p.program.patches[i].ref, p.engine->eval_patch(i).mesh()});
+  for (const auto& s : p.program.patches) bodies.push_back({s.ref, p.engine->eval(p.program, s.body).mesh()});
   return check_fold(p.kin, p.design.print, bodies, o);
 }
 
 Verification verify(const Prepared& p, const FoldCheckOptions& o) {
   Verification v;
   v.fold = fold_check(p, o);
-  p.engine->rebind(p.program);
-  v.print = check_printability(p.kin, p.design.print, as_stored(p.engine->print()));
+  v.print = check_printability(p.kin, p.design.print, as_stored(p.engine->print(p.program)));
   return v;
 }
 
-void build(Prepared& p, Progress* progress) {
+void build(Prepared& p, Progress* progress, std::shared_ptr<NativeEngine> reuse) {
   Progress& pr = or_silent(progress);
+  const Mesh* target = p.target ? &*p.target : nullptr;
+  p.engine = reuse && reuse->serves(p.design.print, target) ? std::move(reuse)
+                                                            : std::make_shared<NativeEngine>(p.design.print, target);
   try {
-    p.program = build_program(p.design, p.kin, p.target ? &*p.target : nullptr, &p.engine,
+    p.program = build_program(p.design, p.kin, target, p.engine.get(),
                               [&](const std::string& what) { pr.status("native: " + what); });
   } catch (const Error& e) {
     pr.finish();
@@ -189,13 +189,12 @@ bool same_box(const Box3& a, const Box3& b) {
 
 // Every patch body the native engine made, posed rigidly at θ.
 std::vector<Mesh> posed_bodies(const Prepared& p, double theta) {
-  p.engine->rebind(p.program);
   std::vector<Mesh> out;
   for (size_t i = 0; i < p.program.patches.size(); ++i) {
     const PatchRef ref = p.program.patches[i].ref;
     const Pose to90 = p.kin.pose(ref, 180.0).inverse();
     const Pose pose = theta == 90 ? to90 : to90.then(p.kin.pose(ref, theta));  // cos 90° is not 0 in doubles
-    Mesh m = p.engine->eval_patch(i).mesh();
+    Mesh m = p.engine->eval(p.program, p.program.patches[i].body).mesh();
     for (auto& v : m.vertices) v = pose.apply(v);
     out.push_back(std::move(m));
   }
@@ -215,8 +214,7 @@ Box3 posed_extent(const Prepared& p, double theta) {
 void check_against_native(const Prepared& p, const RenderOptions& o, const RenderResult& r) {
   const std::string wrong = o.stl_path + ": " + r.engine + " rendered another solid than popup90's native engine (";
   if (o.part == "print") {
-    p.engine->rebind(p.program);
-    const MeshReport n = analyze(as_stored(p.engine->print()));
+    const MeshReport n = analyze(as_stored(p.engine->print(p.program)));
     if (std::fabs(r.report.volume - n.volume) > 2e-3 * n.volume || !same_box(r.report.bbox, n.bbox))
       throw Error(wrong + "volume " + fmt_len(r.report.volume) + " mm3 in " + box_text(r.report.bbox) + ", native " +
                   fmt_len(n.volume) + " mm3 in " + box_text(n.bbox) + "); not written");
@@ -287,9 +285,8 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
     if (!os) {
       // The builder's engine already evaluated most of the print, at the parameters prepare()
       // applied the -D overrides to.
-      p.engine->rebind(p.program);
-      mesh = as_stored(
-          p.engine->print([&](size_t done, size_t total) { progress.status("native: patches", done, total); }));
+      mesh = as_stored(p.engine->print(
+          p.program, [&](size_t done, size_t total) { progress.status("native: patches", done, total); }));
       progress.finish();
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       validate(mesh, o, r);

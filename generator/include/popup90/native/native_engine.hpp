@@ -8,11 +8,8 @@
 #include <vector>
 
 #include "popup90/csg/csg.hpp"
+#include "popup90/csg/geometry.hpp"
 #include "popup90/geom/mesh.hpp"
-
-namespace ClipperLib {
-struct IntPoint;
-}
 
 namespace popup90 {
 
@@ -34,33 +31,39 @@ class Solid {
   std::shared_ptr<const Impl> p_;
 };
 
-class NativeEngine {
+// Evaluates programs against one target at one set of print parameters. It keeps the solids it
+// made, keyed by node content (csg/node_key.hpp), across programs: the builder's decisions, the
+// final render and the next edit's rebuild share them. It holds no program between calls.
+class NativeEngine final : public csg::Geometry {
  public:
   // `target`: the placed target mesh (90° frame), or null for planar designs.
-  NativeEngine(const csg::Program& prog, const PrintParams& params, const Mesh* target);
-  ~NativeEngine();
-  // Points the engine at the same program after it moved (results stay cached by node).
-  void rebind(const csg::Program& prog);
+  NativeEngine(const PrintParams& params, const Mesh* target);
+  ~NativeEngine() override;
+  NativeEngine(const NativeEngine&) = delete;
+  NativeEngine& operator=(const NativeEngine&) = delete;
+  // Whether this engine evaluates programs at `params` against `target` (same placed mesh).
+  bool serves(const PrintParams& params, const Mesh* target) const;
 
-  Solid eval(const csg::NodeP& n);  // modules (call nodes) are evaluated once
-  Solid eval_patch(size_t i);       // program.patches[i].body
-  // The x ranges the program will meet the target in (one per component): lets the engine cut
-  // the target into nested pieces once, so each region meets only the piece around it.
-  void plan_target_crops(const std::vector<std::pair<double, double>>& x_ranges);
+  Solid eval(const csg::Program& prog, const csg::NodeP& n);
   // The print solid: all patches flat, united, translated by +T (bed at z = 0).
-  Mesh print(const std::function<void(size_t done, size_t total)>& progress = {});
+  Mesh print(const csg::Program& prog, const std::function<void(size_t done, size_t total)>& progress = {});
+  // Drops the solids no question used since the last call (after an edit: those of nodes it
+  // replaced); returns how many are kept.
+  size_t forget_unused();
 
-  Solid unite(const Solid& a, const Solid& b) const;
-  Solid intersect(const Solid& a, const Solid& b) const;
-  Solid subtract(const Solid& a, const Solid& b) const;
-  Solid box(const Box3& b) const;
-  // Holes of the 2D outline an outline-cut node cuts (after the offset by g), which the
-  // generator fills so no ancestor material is left floating inside.
-  std::vector<std::vector<std::array<double, 2>>> outline_holes(const csg::NodeP& outline_cut);
+  // csg::Geometry: the builder's questions.
+  void plan_target(const std::vector<csg::Interval>& x_ranges) override;
+  std::vector<Box3> pieces(const csg::Program& prog, const csg::NodeP& n) override;
+  double volume(const csg::Program& prog, const csg::NodeP& n) override;
+  std::vector<csg::Interval> x_cover(const csg::Program& prog, const csg::NodeP& n, const Box3& box) override;
+  bool pieces_meet(const csg::Program& prog, const csg::NodeP& n, const std::vector<size_t>& which,
+                   const Box3& box) override;
+  std::vector<Ring> shadow(const csg::Program& prog, const csg::NodeP& n) override;
+  std::vector<Ring> outline_holes(const csg::Program& prog, const csg::NodeP& outline_cut) override;
+
+  struct State;
 
  private:
-  std::vector<std::vector<ClipperLib::IntPoint>> outline_rings(const csg::Node& n);
-  struct State;
   std::unique_ptr<State> st_;
 };
 

@@ -30,15 +30,17 @@ struct Prepared {
   std::vector<Violation> violations;
   csg::Program program;
   double min_length = 0;                 // shortest patch / free length (T must not exceed it)
-  std::shared_ptr<NativeEngine> engine;  // took the builder's decisions; reused by native renders
+  std::shared_ptr<NativeEngine> engine;  // answered the builder's questions; renders natively
 };
 enum class Upto { checks, program };
 // Loads the design and its target and checks the constraints; with Upto::program also builds the
 // CSG program (the generator's decisions), telling `progress` (null: nobody) what it builds.
 Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {},
                  Progress* progress = nullptr, Upto upto = Upto::program);
-// Builds p.program (what prepare does with Upto::program).
-void build(Prepared& p, Progress* progress = nullptr);
+// Builds p.program (what prepare does with Upto::program) and gives p its native engine: `reuse`
+// if it serves the design's print parameters and target (watch: the solids of the last build that
+// an edit did not change are found again), else a new one.
+void build(Prepared& p, Progress* progress = nullptr, std::shared_ptr<NativeEngine> reuse = nullptr);
 
 struct GenerateOptions {
   std::string out_dir;

@@ -1,0 +1,67 @@
+// Content keys (csg/node_key.hpp) and the native engine's cache keyed by them: a node is found
+// again by what it is, a module whose body changed is evaluated anew, and the engine keeps no
+// program between calls.
+#include <doctest/doctest.h>
+
+#include "popup90/csg/csg.hpp"
+#include "popup90/csg/node_key.hpp"
+#include "popup90/native/native_engine.hpp"
+
+using namespace popup90;
+
+namespace {
+csg::NodeP box(double x0, double x1, const std::string& comment = {}) {
+  return csg::box_node({x0, x1, 0.0, 10.0, 0.0, 10.0}, comment);
+}
+}  // namespace
+
+TEST_SUITE("csg") {
+  TEST_CASE("node keys follow content, not address, comments or module names") {
+    csg::Program prog;
+    csg::NodeKeys keys(prog);
+    CHECK(keys(box(0, 5)) == keys(box(0, 5)));
+    CHECK(keys(box(0, 5, "a comment")) == keys(box(0, 5, "another")));
+    CHECK_FALSE(keys(box(0, 5)) == keys(box(0, 5.000001)));
+    CHECK_FALSE(keys(csg::unite({box(0, 5), box(3, 8)})) == keys(csg::unite({box(3, 8), box(0, 5)})));
+    CHECK_FALSE(keys(csg::subtract({box(0, 5), box(3, 8)})) == keys(csg::unite({box(0, 5), box(3, 8)})));
+    // An expression of a print parameter is not the number it has today.
+    CHECK_FALSE(keys(csg::box_node({0.0, csg::Expr::of(csg::g), 0.0, 1.0, 0.0, 1.0})) ==
+                keys(csg::box_node({0.0, 0.5, 0.0, 1.0, 0.0, 1.0})));
+    // A call is its body: two names for one body are one key, one name for two bodies two keys.
+    prog.modules = {{"a", "", box(0, 5)}, {"b", "", box(0, 5)}, {"c", "", box(0, 6)}};
+    csg::NodeKeys k2(prog);
+    CHECK(k2(csg::call("a")) == k2(csg::call("b")));
+    CHECK_FALSE(k2(csg::call("a")) == k2(csg::call("c")));
+    CHECK_FALSE(k2(csg::call("a")) == k2(box(0, 5)));  // a call is not its body's node
+    CHECK_THROWS(k2(csg::call("missing")));
+  }
+
+  TEST_CASE("the native engine answers for a module's body as it is now") {
+    PrintParams p;
+    NativeEngine e(p, nullptr);
+    csg::Program prog;
+    prog.modules = {{"m", "", box(0, 5)}};
+    const csg::NodeP use = csg::unite({csg::call("m"), box(20, 21)});
+    CHECK(e.volume(prog, use) == doctest::Approx(500 + 100));
+    // The builder rewrites a module after a question about it (merge_sweeps): the same node, asked
+    // again, is the new body's solid, not the one cached under the module's name.
+    prog.modules[0].body = box(0, 7);
+    CHECK(e.volume(prog, use) == doctest::Approx(700 + 100));
+    // Another program with the same content is served from the cache, by content.
+    csg::Program other;
+    other.modules = {{"renamed", "", box(0, 7)}};
+    CHECK(e.volume(other, csg::unite({csg::call("renamed"), box(20, 21)})) == doctest::Approx(800));
+    const auto pieces = e.pieces(other, csg::unite({csg::call("renamed"), box(20, 21)}));
+    REQUIRE(pieces.size() == 2);
+    CHECK(pieces[0].max.x - pieces[0].min.x + pieces[1].max.x - pieces[1].min.x == doctest::Approx(8));
+    // Solids no question used since the last forget_unused() go; the ones in use stay.
+    e.forget_unused();
+    CHECK(e.volume(other, box(0, 7)) == doctest::Approx(700));
+    CHECK(e.forget_unused() == 1);
+    CHECK(e.forget_unused() == 0);
+    CHECK(e.serves(p, nullptr));
+    PrintParams q = p;
+    q.g += 0.1;
+    CHECK_FALSE(e.serves(q, nullptr));
+  }
+}
