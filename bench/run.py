@@ -83,7 +83,8 @@ def designs():
 
 # Issue 4's targets on a 2-core machine (design title prefix, engine) -> seconds.
 TARGETS = {("prototype bunny", "native"): 1.0, ("prototype bunny", "wasm"): 5.0, ("prototype bunny", "openscad"): 60.0,
-           ("prototype bunny", "generate"): 0.2, ("libcgal-demo bunny00", "native"): 5.0}
+           ("prototype bunny", "generate"): 0.2, ("libcgal-demo bunny00", "native"): 5.0,
+           ("libcgal-demo bunny00", "generate"): 1.5, ("prototype bunny", "watch update after one resize"): 0.15}
 
 
 def target_of(title, engine):
@@ -91,6 +92,39 @@ def target_of(title, engine):
         if title.startswith(prefix) and e == engine:
             return t
     return None
+
+
+def watch_updates(design, repeat, timeout):
+    """Seconds `watch` reports for an update after one resize (a leaf component's width, -2 %, +2 %,
+    ...): the solids of the earlier build that the edit did not change are found again."""
+    wd = os.path.join(WORK, "watch")
+    os.makedirs(wd, exist_ok=True)
+    d = json.load(open(design))
+    if "target" in d and not os.path.isabs(d["target"]["file"]):
+        d["target"]["file"] = os.path.abspath(os.path.join(os.path.dirname(design), d["target"]["file"]))
+    parents = {c["parent"] for c in d["components"]}
+    leaf = [c for c in d["components"] if c["id"] not in parents][-1]
+    path = os.path.join(wd, "w.popup.json")
+    with open(path, "w") as f:
+        json.dump(d, f)
+    p = subprocess.Popen([POPUP, "watch", path, "-o", os.path.join(wd, "out"), "--count", str(repeat + 1),
+                          "--interval", "0.05", "--force"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    times = []
+    for i in range(repeat + 1):
+        line = p.stdout.readline()
+        while line and "wrote" not in line:
+            if "constraint" in line and "hold" not in line:
+                sys.exit(f"bench: watch refused the resize: {line}")
+            line = p.stdout.readline()
+        m = re.search(r"\(([0-9.]+) s\)", line)
+        if i > 0 and m:
+            times.append(float(m.group(1)))
+        if i < repeat:
+            w = leaf["width"] * (0.98 if i % 2 == 0 else 1.0)
+            subprocess.run([POPUP, "resize", path, str(leaf["id"]), "--width", f"{w:.3f}"], check=True,
+                           capture_output=True, timeout=timeout)
+    p.wait(timeout=timeout)
+    return statistics.median(times) if len(times) == repeat else float("nan")
 
 
 def main():
@@ -107,6 +141,10 @@ def main():
         gen = [run([POPUP, "generate", design, "-o", os.path.join(WORK, name, "gen"), "--force"], a.timeout)
                for _ in range(a.repeat)]
         rows.append((title, "generate", statistics.median(g[0] for g in gen), max(g[1] for g in gen), "-", "ok"))
+        if not title.startswith("limits"):
+            wt = watch_updates(design, a.repeat, a.timeout)
+            rows.append((title, "watch update after one resize", wt, float("nan"), "-", "ok" if wt == wt else "failed"))
+            print(f"{title:55s} watch update {wt:7.2f} s", flush=True)
         for engine in ("native",) if title.startswith("limits") else ("native", "wasm", "openscad"):
             reps = a.repeat if engine != "openscad" else 1
             res = []
@@ -126,7 +164,8 @@ def main():
         f.write(f"Command: `python3 bench/run.py` (median of {a.repeat} runs, openscad once; timeout {a.timeout:.0f} s).\n")
         f.write("Wall time is end to end (design in, checked, generated, rendered, validated, STL out); peak memory is\n"
                 "GNU time's maximum resident set of the run (popup90, or the openscad / node it waits for).\n\n")
-        f.write("Target: issue 4's bound for that row (peak memory: 1024 MiB everywhere).\n\n")
+        f.write("Target: issue 4's or 14's bound for that row (peak memory: 1024 MiB everywhere). The watch row is the\n"
+                "time watch prints for an update after one resize (a leaf's width -2 %, +2 %, ...; load, build, write).\n\n")
         f.write("| design | engine | wall time (s) | target (s) | peak memory (MiB) | output triangles | status |\n"
                 "|---|---|---|---|---|---|---|\n")
         for r in rows:

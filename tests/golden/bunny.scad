@@ -9,7 +9,7 @@
 // parameters default to this file's.
 //
 // Design: 7 components on a 100.0 x 76.0 x 46.0 mm base (width x wall height x floor depth)
-// popup90-hash: e2fd5093ba01c3b0
+// popup90-hash: db6363d60776636a
 
 /* [Print parameters] */
 // Patch thickness T (mm)
@@ -524,7 +524,7 @@ module base_wall() {
           trimmed_7_horizontal();
       }
     }
-    p90_box(x=[26.955682, 31.409902000000002], y=[55.672162, 59], z=[-2.01, 0.01]);  // island: not connected to the concave hinge, removed
+    p90_box(x=[26.955682, 31.409902], y=[55.672162, 59], z=[-2.01, 0.01]);  // island: not connected to the concave hinge, removed
   }
 }
 

@@ -64,4 +64,31 @@ TEST_SUITE("csg") {
     q.g += 0.1;
     CHECK_FALSE(e.serves(q, nullptr));
   }
+
+  TEST_CASE("after an edit the native engine computes only what the edit changed") {
+    PrintParams p;
+    NativeEngine e(p, nullptr);
+    csg::Program prog;
+    auto cut = [](double x0, double x1) { return csg::box_node({x0, x1, 2.0, 8.0, -1.0, 11.0}); };
+    const csg::NodeP slab = box(0, 50);
+    const double full = e.volume(prog, csg::subtract({slab, cut(5, 10), cut(20, 25), cut(100, 101)}));
+    CHECK(full == doctest::Approx(5000 - 2 * 300));
+    const size_t before = e.computed();
+    // The same tree built anew: nothing to compute.
+    CHECK(e.volume(prog, csg::subtract({box(0, 50), cut(5, 10), cut(20, 25), cut(100, 101)})) == doctest::Approx(full));
+    CHECK(e.computed() == before);
+    // A cut moved where it misses the slab: only the new box, not the subtraction.
+    CHECK(e.volume(prog, csg::subtract({slab, cut(5, 10), cut(20, 25), cut(200, 201)})) == doctest::Approx(full));
+    CHECK(e.computed() == before + 1);
+    // The last cut that reaches the slab changed: its box and one step (slab − first cut is kept).
+    const size_t mid = e.computed();
+    CHECK(e.volume(prog, csg::subtract({slab, cut(5, 10), cut(30, 36), cut(200, 201)})) ==
+          doctest::Approx(5000 - 300 - 360));
+    CHECK(e.computed() == mid + 2);
+    // The same solid inside a union above it is found again too.
+    const size_t after = e.computed();
+    CHECK(e.volume(prog, csg::unite({csg::subtract({slab, cut(5, 10), cut(30, 36), cut(300, 301)}), box(60, 61)})) ==
+          doctest::Approx(5000 - 660 + 100));
+    CHECK(e.computed() == after + 3);  // the moved box, box(60, 61) and the union
+  }
 }

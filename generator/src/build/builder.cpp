@@ -15,8 +15,10 @@
 #include "popup90/build/builder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
+#include <tuple>
 
 #include "popup90/base/error.hpp"
 #include "popup90/csg/geometry.hpp"
@@ -490,8 +492,19 @@ class Builder {
       else
         islands.push_back(pieces[i]);
     }
+    // Boxes on a 1e-6 mm grid, in order of place: a piece's box comes from interval bounds of exact
+    // points, which differ in the last bits with what was computed before (and with the compiler's
+    // optimisation); the file must not.
+    const auto snap = [](const Vec3& v) {
+      return Vec3(std::round(v.x * 1e6) / 1e6, std::round(v.y * 1e6) / 1e6, std::round(v.z * 1e6) / 1e6);
+    };
+    for (Box3& b : islands) b = {snap(b.min), snap(b.max)};
+    std::sort(islands.begin(), islands.end(), [](const Box3& a, const Box3& b) {
+      return std::tie(a.min.x, a.min.y, a.min.z, a.max.x, a.max.y, a.max.z) <
+             std::tie(b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    });
     for (const Box3& b : islands) {
-      const Box3 grown{b.min - Vec3(kEps), b.max + Vec3(kEps)};
+      const Box3 grown{snap(b.min - Vec3(kEps)), snap(b.max + Vec3(kEps))};
       if (geo_->pieces_meet(prog_, s.body, kept, grown)) {
         note(patch_name(s.ref) + ": an island at x [" + fmt_len(b.min.x) + ", " + fmt_len(b.max.x) +
              "] is kept: its box overlaps the hinged part");

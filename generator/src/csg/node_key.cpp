@@ -45,30 +45,42 @@ const NodeP& NodeKeys::body(const std::string& name) {
   return it->second->body;
 }
 
+Key node_key(const Node& n, const std::vector<Key>& kids) {
+  Hasher h;
+  h.add(static_cast<uint64_t>(n.op));
+  for (const Key& k : kids) h.add(k);
+  h.add(static_cast<uint64_t>(kids.size()));
+  const Slab& s = n.slab;
+  for (double v : {s.x0, s.x1, s.y_concave, s.y_far, s.lip[0], s.lip[1]}) h.add(v);
+  h.add(s.hinge_concave), h.add(s.hinge_far), h.add(static_cast<uint64_t>(s.bevel));
+  for (const Expr* e : {&n.cut.x0, &n.cut.x1, &n.cut.y0, &n.cut.y1}) h.add(*e);
+  for (const Expr* e : {&n.box.x0, &n.box.x1, &n.box.y0, &n.box.y1, &n.box.z0, &n.box.z1}) h.add(*e);
+  h.add(static_cast<uint64_t>(n.kind));
+  h.add(n.pivot.x), h.add(n.pivot.y), h.add(n.pivot.z), h.add(n.top);
+  h.add(static_cast<uint64_t>(n.fill.size()));
+  for (const auto& ring : n.fill) {
+    h.add(static_cast<uint64_t>(ring.size()));
+    for (const auto& p : ring) h.add(p[0]), h.add(p[1]);
+  }
+  return h.key();
+}
+
+Key combine(const Key& a, const Key& b, uint64_t tag) {
+  Hasher h;
+  h.add(tag), h.add(a), h.add(b);
+  return h.key();
+}
+
 Key NodeKeys::key(const NodeP& np) {
   const Node& n = *np;
   if (auto it = memo_.find(&n); it != memo_.end()) return it->second.second;
-  Hasher h;
-  h.add(static_cast<uint64_t>(n.op));
+  std::vector<Key> kids;
   if (n.op == Node::Op::call) {
-    h.add(key(body(n.name)));  // what it names now, not its name
+    kids.push_back(key(body(n.name)));  // what it names now, not its name
   } else {
-    for (const NodeP& k : n.kids) h.add(key(k));
-    h.add(static_cast<uint64_t>(n.kids.size()));
-    const Slab& s = n.slab;
-    for (double v : {s.x0, s.x1, s.y_concave, s.y_far, s.lip[0], s.lip[1]}) h.add(v);
-    h.add(s.hinge_concave), h.add(s.hinge_far), h.add(static_cast<uint64_t>(s.bevel));
-    for (const Expr* e : {&n.cut.x0, &n.cut.x1, &n.cut.y0, &n.cut.y1}) h.add(*e);
-    for (const Expr* e : {&n.box.x0, &n.box.x1, &n.box.y0, &n.box.y1, &n.box.z0, &n.box.z1}) h.add(*e);
-    h.add(static_cast<uint64_t>(n.kind));
-    h.add(n.pivot.x), h.add(n.pivot.y), h.add(n.pivot.z), h.add(n.top);
-    h.add(static_cast<uint64_t>(n.fill.size()));
-    for (const auto& ring : n.fill) {
-      h.add(static_cast<uint64_t>(ring.size()));
-      for (const auto& p : ring) h.add(p[0]), h.add(p[1]);
-    }
+    for (const NodeP& k : n.kids) kids.push_back(key(k));
   }
-  const Key k = h.key();
+  const Key k = node_key(n, kids);
   memo_[&n] = {np, k};
   return k;
 }

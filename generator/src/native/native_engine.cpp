@@ -216,31 +216,38 @@ ESM boolean(const ESM& a, const ESM& b, Bool op) {
 // together with all earlier cuts' edges: quadratic, and the exact numbers it leaves in the kept
 // points piled up to 15 GB on 500 components (now 0.14 GB). Cuts that touch face to face can make
 // the union non-manifold: then one at a time after all.
+// A few cuts, or cuts that all overlap each other (the blocks of a sweep), go faster one at a
+// time: their union would be corefinements of its own. `cuts` holds no empty mesh.
+bool unite_cuts_first(const std::vector<const ESM*>& cuts) {
+  if (cuts.size() < 8) return false;
+  size_t overlaps = 0;
+  std::vector<CGAL::Bbox_3> boxes;
+  for (const ESM* m : cuts) boxes.push_back(PMP::bbox(*m));
+  for (size_t i = 0; i < boxes.size() && overlaps <= 2 * cuts.size(); ++i)
+    for (size_t j = i + 1; j < boxes.size(); ++j) overlaps += CGAL::do_overlap(boxes[i], boxes[j]);
+  return overlaps <= 2 * cuts.size();  // sparse: each meets a couple of others
+}
+
+// A − (B1 ∪ … ∪ Bn) with the cuts united first (balanced; apart ones are only joined); throws
+// when their union is not manifold.
+ESM subtract_united(const ESM& a, const std::vector<const ESM*>& cuts) {
+  std::vector<ESM> level;
+  for (const ESM* m : cuts) level.push_back(*m);
+  while (level.size() > 1) {
+    std::vector<ESM> next;
+    for (size_t i = 0; i + 1 < level.size(); i += 2) next.push_back(boolean(level[i], level[i + 1], Bool::unite));
+    if (level.size() % 2) next.push_back(std::move(level.back()));
+    level = std::move(next);
+  }
+  return boolean(a, level[0], Bool::subtract);
+}
+
 ESM subtract_all(const ESM& a, std::vector<const ESM*> cuts) {
   std::erase_if(cuts, [](const ESM* m) { return m->number_of_faces() == 0; });
   if (cuts.empty()) return a;
-  // A few cuts, or cuts that all overlap each other (the blocks of a sweep), go faster one at a
-  // time: their union would be corefinements of its own.
-  size_t overlaps = 0;
-  if (cuts.size() >= 8) {
-    std::vector<CGAL::Bbox_3> boxes;
-    for (const ESM* m : cuts) boxes.push_back(PMP::bbox(*m));
-    for (size_t i = 0; i < boxes.size() && overlaps <= 2 * cuts.size(); ++i)
-      for (size_t j = i + 1; j < boxes.size(); ++j) overlaps += CGAL::do_overlap(boxes[i], boxes[j]);
-  }
-  if (cuts.size() >= 8 && overlaps <= 2 * cuts.size()) {  // sparse: each meets a couple of others
-    try {
-      std::vector<ESM> level;
-      for (const ESM* m : cuts) level.push_back(*m);
-      while (level.size() > 1) {
-        std::vector<ESM> next;
-        for (size_t i = 0; i + 1 < level.size(); i += 2) next.push_back(boolean(level[i], level[i + 1], Bool::unite));
-        if (level.size() % 2) next.push_back(std::move(level.back()));
-        level = std::move(next);
-      }
-      return boolean(a, level[0], Bool::subtract);
+  if (unite_cuts_first(cuts)) try {
+      return subtract_united(a, cuts);
     } catch (const Error&) {}
-  }
   ESM r = a;
   for (const ESM* m : cuts) r = boolean(r, *m, Bool::subtract);
   return r;
@@ -255,6 +262,7 @@ struct NativeEngine::State {
   bool has_target = false;
   // Solids by node content, with the forget_unused() round that last used them.
   struct Entry {
+    csg::Key key;
     Solid solid;
     std::shared_ptr<const std::vector<Solid>> pieces;  // its connected pieces, once asked
     uint64_t used = 0;
@@ -266,8 +274,24 @@ struct NativeEngine::State {
   // One question about one program: its node keys, and its modules by name.
   struct Request {
     const csg::Program& prog;
-    csg::NodeKeys keys{prog};
+    csg::NodeKeys keys{prog};                                                  // finds the modules calls name
+    std::unordered_map<const csg::Node*, std::pair<csg::NodeP, Entry*>> memo;  // holds the node
   };
+  size_t computed = 0;
+  Entry& store(const csg::Key& key, Solid s) {
+    computed++;
+    Entry& e = cache[key];
+    e.key = key, e.solid = std::move(s), e.used = round;
+    return e;
+  }
+  Entry* find(const csg::Key& key) {
+    const auto it = cache.find(key);
+    if (it == cache.end()) return nullptr;
+    it->second.used = round;
+    return &it->second;
+  }
+  Entry& subtract(Request& rq, const csg::Node& n);
+  ESM compute(Request& rq, const csg::Node& n);  // a node's solid from its children's
   Entry& entry(Request& rq, const csg::NodeP& n);
   Solid eval(Request& rq, const csg::NodeP& n) { return entry(rq, n).solid; }
   const std::vector<Solid>& pieces(Request& rq, const csg::NodeP& n);
@@ -340,6 +364,8 @@ bool NativeEngine::serves(const PrintParams& p, const Mesh* target) const {
          target->triangles == st_->target_mesh.triangles;
 }
 
+size_t NativeEngine::computed() const { return st_->computed; }
+
 size_t NativeEngine::forget_unused() {
   std::erase_if(st_->cache, [&](const auto& kv) { return kv.second.used < st_->round; });
   st_->round++;
@@ -393,26 +419,77 @@ ClipperLib::Paths NativeEngine::State::outline_rings(Request& rq, const csg::Nod
   return kept;
 }
 
+// A node's solid is cached under the key of what it is made of: its own fields and its
+// children's keys, where a call is the body it names and a subtraction counts only the cuts that
+// reach its first child (see subtract). Its children are looked up first (cheap when cached), so
+// an edit elsewhere in the tree finds every unchanged part again.
 NativeEngine::State::Entry& NativeEngine::State::entry(Request& rq, const csg::NodeP& np) {
   using Op = csg::Node::Op;
   const csg::Node& n = *np;
-  const csg::Key key = rq.keys(np);
-  if (auto it = cache.find(key); it != cache.end()) {
-    it->second.used = round;
-    return it->second;
+  if (auto it = rq.memo.find(&n); it != rq.memo.end()) return *it->second.second;
+  Entry* found = nullptr;
+  if (n.op == Op::call) {
+    found = &entry(rq, rq.keys.body(n.name));
+  } else if (n.op == Op::subtract && n.kids.size() >= 2) {
+    found = &subtract(rq, n);
+  } else {
+    std::vector<csg::Key> kids;
+    for (const auto& k : n.kids) kids.push_back(k->op == Op::target ? csg::node_key(*k, {}) : entry(rq, k).key);
+    const csg::Key key = csg::node_key(n, kids);
+    found = find(key);
+    if (!found) found = &store(key, wrap(compute(rq, n)));
   }
-  if (n.op == Op::call) {  // the body's solid, shared
-    const Solid body = eval(rq, rq.keys.body(n.name));
-    Entry& e = cache[key];
-    e.solid = body;
-    e.used = round;
-    return e;
+  rq.memo[&n] = {np, found};
+  return *found;
+}
+
+// first − cuts. Empty cuts and cuts whose box misses the first child's change nothing when the
+// cuts are subtracted one at a time, so they are not part of the key; and every step of that is
+// kept (a − c1, a − c1 − c2, ...), so an edit to the last cut starts from the step before it. Many
+// sparse cuts are united first (subtract_united) and keyed by all of them.
+NativeEngine::State::Entry& NativeEngine::State::subtract(Request& rq, const csg::Node& n) {
+  const Entry& a = entry(rq, n.kids[0]);
+  std::vector<const Entry*> cuts;
+  for (size_t i = 1; i < n.kids.size(); ++i)
+    if (const Entry& c = entry(rq, n.kids[i]); !c.solid.empty()) cuts.push_back(&c);
+  std::vector<const ESM*> meshes;
+  for (const Entry* c : cuts) meshes.push_back(&c->solid.impl().m);
+  if (unite_cuts_first(meshes)) {
+    csg::Key key = csg::combine(a.key, {}, 1);
+    for (const Entry* c : cuts) key = csg::combine(key, c->key, 2);
+    if (Entry* e = find(key)) return *e;
+    try {
+      return store(key, wrap(subtract_united(a.solid.impl().m, meshes)));
+    } catch (const Error&) {}  // their union is not manifold: one at a time after all
   }
+  // One at a time: the longest step already made, then the rest.
+  std::vector<csg::Key> steps{a.key};
+  std::vector<const Entry*> reach;
+  const bool none = a.solid.empty();
+  const CGAL::Bbox_3 box = none ? CGAL::Bbox_3() : PMP::bbox(a.solid.impl().m);
+  for (const Entry* c : cuts)
+    if (!none && CGAL::do_overlap(box, PMP::bbox(c->solid.impl().m)))
+      reach.push_back(c), steps.push_back(csg::combine(steps.back(), c->key, 3));
+  size_t from = 0;  // cuts done in the longest step found (steps[0] is `a`, cached)
+  Entry* done = nullptr;
+  for (size_t j = steps.size(); j-- > 0 && !done;)
+    if ((done = find(steps[j]))) from = j;
+  if (!done) done = &store(steps[0], a.solid);
+  Solid r = done->solid;
+  for (size_t i = from; i < reach.size(); ++i) {
+    r = wrap(boolean(r.impl().m, reach[i]->solid.impl().m, Bool::subtract));
+    done = &store(steps[i + 1], r);
+  }
+  return *done;
+}
+
+ESM NativeEngine::State::compute(Request& rq, const csg::Node& n) {
+  using Op = csg::Node::Op;
   const PrintParams& p = params;
   ESM r;
   switch (n.op) {
     case Op::call:
-      break;  // above
+      break;  // entry()
     case Op::intersect:
       if (has_target &&
           std::any_of(n.kids.begin(), n.kids.end(), [](const csg::NodeP& k) { return k->op == Op::target; })) {
@@ -427,16 +504,7 @@ NativeEngine::State::Entry& NativeEngine::State::entry(Request& rq, const csg::N
         break;
       }
       [[fallthrough]];
-    case Op::subtract:
-      if (n.kids.size() > 2) {
-        std::vector<Solid> keep;  // owns the meshes while they are subtracted
-        for (const auto& k : n.kids) keep.push_back(eval(rq, k));
-        std::vector<const ESM*> cuts;
-        for (size_t i = 1; i < keep.size(); ++i) cuts.push_back(&keep[i].impl().m);
-        r = subtract_all(keep[0].impl().m, cuts);
-        break;
-      }
-      [[fallthrough]];
+    case Op::subtract:  // one child (more: subtract())
     case Op::unite: {
       const Bool op = n.op == Op::unite ? Bool::unite : n.op == Op::intersect ? Bool::intersect : Bool::subtract;
       bool first = true;
@@ -480,10 +548,7 @@ NativeEngine::State::Entry& NativeEngine::State::entry(Request& rq, const csg::N
       break;
     }
   }
-  Entry& e = cache[key];
-  e.solid = wrap(std::move(r));
-  e.used = round;
-  return e;
+  return r;
 }
 
 const std::vector<Solid>& NativeEngine::State::pieces(Request& rq, const csg::NodeP& n) {
@@ -515,9 +580,11 @@ double NativeEngine::volume(const csg::Program& prog, const csg::NodeP& n) { ret
 
 std::vector<csg::Interval> NativeEngine::x_cover(const csg::Program& prog, const csg::NodeP& n, const Box3& box) {
   State::Request rq{prog};
-  const Solid in = wrap(boolean(st_->eval(rq, n).impl().m, box_solid(box).impl().m, Bool::intersect));
+  // As a node of its own, so its pieces are cached like any other's.
+  const csg::NodeP in =
+      csg::intersect({n, csg::box_node({box.min.x, box.max.x, box.min.y, box.max.y, box.min.z, box.max.z})});
   std::vector<csg::Interval> iv;
-  for (const Solid& c : in.components()) iv.emplace_back(c.bbox().min.x, c.bbox().max.x);
+  for (const Solid& c : st_->pieces(rq, in)) iv.emplace_back(c.bbox().min.x, c.bbox().max.x);
   std::sort(iv.begin(), iv.end());
   std::vector<csg::Interval> out;
   for (auto& i : iv) {

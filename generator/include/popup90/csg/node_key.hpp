@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "popup90/csg/csg.hpp"
 
@@ -20,6 +21,12 @@ struct Key {
 struct KeyHash {
   size_t operator()(const Key& k) const { return static_cast<size_t>(k.lo); }
 };
+
+// The key of node `n` whose children (for a call: the body it names) have the keys `kids`; its
+// own fields are the operation, numbers, kind, pose and fill polygons (not the comment).
+Key node_key(const Node& n, const std::vector<Key>& kids);
+// A key made of two others, for results that are no node of the tree (`tag` tells which kind).
+Key combine(const Key& a, const Key& b, uint64_t tag);
 
 // The keys of one program's nodes; cheap to make, meant for one question about the program (a
 // module's body may change between two).

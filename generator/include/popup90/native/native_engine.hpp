@@ -50,6 +50,8 @@ class NativeEngine final : public csg::Geometry {
   // Drops the solids no question used since the last call (after an edit: those of nodes it
   // replaced); returns how many are kept.
   size_t forget_unused();
+  // How many solids this engine computed (not found in its cache) so far.
+  size_t computed() const;
 
   // csg::Geometry: the builder's questions.
   void plan_target(const std::vector<csg::Interval>& x_ranges) override;
