@@ -53,7 +53,10 @@ popup90_layer(scad
   SOURCES src/scad/calibration_scad.cpp src/scad/openscad_runner.cpp src/scad/previews.cpp src/scad/scad_emitter.cpp
   PUBLIC popup90_csg PRIVATE popup90_resources)
 popup90_layer(verify SOURCES src/verify/fold_check.cpp src/verify/printability.cpp PUBLIC popup90_model PRIVATE CGAL::CGAL)
-popup90_layer(build SOURCES src/build/builder.cpp PUBLIC popup90_csg)
+popup90_layer(build
+  SOURCES src/build/builder.cpp src/build/cutouts.cpp src/build/islands.cpp src/build/relief.cpp src/build/slabs.cpp
+          src/build/trim.cpp
+  PUBLIC popup90_csg)
 popup90_layer(products
   SOURCES src/products/report.cpp src/products/slicer.cpp src/products/svg.cpp src/products/threemf.cpp
   PUBLIC popup90_csg popup90_verify PRIVATE PkgConfig::libzip popup90_resources)

@@ -2,6 +2,7 @@
 // the fold motion M_θ and the rigid per-patch poses. Everything else derives from this module.
 #pragma once
 #include <array>
+#include <compare>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -20,6 +21,7 @@ struct PatchRef {
   int component = 0;
   PatchKind kind = PatchKind::vertical;
   bool operator==(const PatchRef&) const = default;
+  auto operator<=>(const PatchRef&) const = default;
 };
 
 // A concave fold line at 90°: origin, length u along X, free height v on its wall (+z) and

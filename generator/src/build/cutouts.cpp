@@ -1,0 +1,130 @@
+// Step 5: a patch's body: its slab (or its trimming, or slab ∪ relief, laid flat) minus its own
+// gaps (overhangs, folds whose support is trimmed away) and the cut-outs of its descendants: each
+// one's outline (trimmed patches projected flat, holes filled) offset by g within its footprint
+// band, or for planar components the footprint widened by g in x.
+#include <algorithm>
+
+#include "build_state.hpp"
+#include "popup90/base/error.hpp"
+
+namespace popup90::build {
+
+namespace {
+
+bool contains(const Rect& outer, const Rect& inner) {
+  return inner.x0 >= outer.x0 && inner.x1 <= outer.x1 && inner.y0 >= outer.y0 && inner.y1 <= outer.y1;
+}
+
+// Flat solids whose outline component `id` cuts out of its ancestors (empty: both patches are
+// rectangles, so the footprint is cut).
+const std::vector<NodeP>& outline_of(Build& b, int id) {
+  if (auto it = b.outline.find(id); it != b.outline.end()) return it->second;
+  std::vector<NodeP> parts;
+  bool any_trim = false;
+  for (const auto& s : b.prog.patches) {
+    if (s.ref.component != id) continue;
+    const bool t = b.trimmed(s.ref);
+    any_trim |= t;
+    parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call(trimming_module(s.ref))) : csg::slab_node(s.slab));
+  }
+  if (!any_trim) parts.clear();
+  return b.outline[id] = parts;
+}
+
+// Where the patch a concave fold is hinged to is trimmed away along the fold, the patch's end
+// would meet whatever lies beyond (an ancestor's material): cut a full-thickness strip g long
+// there, as for an overhang past the support's rectangle.
+std::vector<csg::Cut> unsupported_cuts(Build& b, PatchRef r) {
+  std::vector<csg::Cut> out;
+  if (!b.has_target || r.component == 0) return out;
+  const ComponentGeometry& cg = b.k.component(r.component);
+  const bool vert = r.kind == PatchKind::vertical;
+  const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
+  if (sup.component == 0) return out;
+  const csg::PatchSolid* sp = b.solid(sup);
+  if (!sp || !b.trimmed(sup)) return out;
+  const ComponentGeometry& sg = b.k.component(sup.component);
+  const double yc = vert ? cg.Y_V : cg.Y_H, lo = std::max(cg.x0, sg.x0), hi = std::min(cg.x1, sg.x1);
+  if (hi <= lo) return out;
+  // The support's trimmed slab along the fold, on its side (vertical patches run toward +y).
+  const double ya = vert ? yc - 4 * kEps : yc + kEps, yb = vert ? yc - kEps : yc + 4 * kEps;
+  // In 2D, from the support's shadow (computed once per support): a corefinement per child was
+  // a good part of bunny00's build.
+  auto& shadow = b.patch[sup].shadow;
+  if (shadow.empty())
+    shadow = b.geo->shadow(b.prog, csg::to_flat(sup.kind, sp->pivot, csg::call(trimming_module(sup))));
+  const auto cover = x_cover_in_strip(shadow, lo - 1, hi + 1, ya, yb);
+  double x = lo;
+  auto gap = [&](double x0, double x1) {
+    if (x1 - x0 <= kOverhangTol) return;
+    // Past the web's lip too: with the slab trimmed away there, a lip left over would be a flap.
+    const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - g, y1 = vert ? Expr(yc + kBlock) + g : Expr(yc + 1.0);
+    out.push_back({x0, x1, y0, y1,
+                   "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" + fmt_len(x0) +
+                       ", " + fmt_len(x1) + "]): no hinge, gap g"});
+  };
+  for (const auto& [x0, x1] : cover) {
+    gap(x, std::min(x0, hi));
+    x = std::max(x, x1);
+  }
+  gap(x, hi);
+  return out;
+}
+
+}  // namespace
+
+void assemble(Build& b, csg::PatchSolid& s, bool final) {
+  const Rect fr = b.k.flat_rect(s.ref);
+  const double margin = b.d.print.g + 1.0, top = b.has_target ? b.top : 1.0;
+  std::vector<NodeP> parts;
+  const bool trimmed = b.trimmed(s.ref);
+  const auto st = b.patch.find(s.ref);
+  const NodeP relief = st == b.patch.end() ? nullptr : st->second.relief;
+  // Trimmed slab and relief are made at 90° and laid flat together; a rectangle slab is flat
+  // already. The trimming of a patch with relief includes its sweep (see merge_sweeps).
+  const NodeP at90 = trimmed ? csg::call(trimming_module(s.ref)) : relief;
+  if (!at90) {
+    parts.push_back(csg::slab_node(s.slab));
+  } else {
+    const NodeP laid = csg::to_flat(s.ref.kind, s.pivot, at90);
+    parts.push_back(trimmed ? laid : csg::unite({csg::slab_node(s.slab), laid}));
+    s.planar = false;
+  }
+  for (const auto& c : s.cuts) parts.push_back(csg::cut_node(c, top));
+  for (const auto& c : unsupported_cuts(b, s.ref)) parts.push_back(csg::cut_node(c, b.top));
+  // Cut-outs of descendants overlapping this patch in the flat state.
+  std::vector<Rect> made;
+  for (const auto& dg : b.k.components()) {
+    if (dg.id == 0 || !b.k.is_ancestor(s.ref.component, dg.id)) continue;
+    const Rect f = b.k.footprint(dg.id);
+    const double ylo = std::max(f.y0, fr.y0), yhi = std::min(f.y1, fr.y1);
+    if (yhi - ylo <= 1e-9 || f.x1 + margin <= fr.x0 || f.x0 - margin >= fr.x1) continue;
+    const csg::Cut band{Expr(f.x0) - g, Expr(f.x1) + g, f.y0, f.y1, ""};
+    const auto& outline = b.has_target ? outline_of(b, dg.id) : std::vector<NodeP>{};
+    if (!outline.empty()) {
+      // Holes of the grown outline are filled: ancestor material inside a ring would float.
+      // One node per component, shared by all its ancestors: the engine evaluates it once.
+      NodeP& cut = b.outline_cut[dg.id];
+      if (!cut) {
+        const auto fill = b.geo->outline_holes(b.prog, csg::outline_cut(band, outline, b.top, ""));
+        cut = csg::outline_cut(band, outline, b.top,
+                               "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
+                                   (fill.empty() ? "" : ", holes filled (decided at g = " + fmt_len(b.d.print.g) + ")"),
+                               fill);
+      }
+      parts.push_back(cut);
+      s.planar = false;
+      continue;
+    }
+    if (std::any_of(made.begin(), made.end(), [&](const Rect& m) { return contains(m, f); })) continue;
+    made.push_back(f);
+    csg::Cut c = band;
+    c.why = "cut-out of component " + std::to_string(dg.id) + " (footprint widened by g in x)";
+    if (s.planar) s.cuts.push_back(c);
+    parts.push_back(csg::cut_node(c, top));
+  }
+  s.body = parts.size() == 1 ? parts[0] : csg::subtract(parts);
+  if (b.has_target && final) remove_islands(b, s);
+}
+
+}  // namespace popup90::build

@@ -1,0 +1,93 @@
+// Step 4 and the end of step 5: connectivity. A trimmed patch that its children's cut-outs split
+// so that a piece hangs on its convex fold only keeps its rectangle (the prototype's second
+// pass); pieces of a body not connected to its concave hinge (islands) are removed (SPEC §4.6).
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "build_state.hpp"
+#include "popup90/base/error.hpp"
+
+namespace popup90::build {
+
+namespace {
+
+// "": the patch body is one piece, or only loose islands; else why it is split.
+std::string split_reason(Build& b, const csg::PatchSolid& s) {
+  const auto pieces = b.geo->pieces(b.prog, s.body);
+  if (pieces.size() <= 1) return "";
+  for (const Box3& box : pieces)
+    if (reaches(b.k, s.ref, box, false) && !reaches(b.k, s.ref, box, true))
+      return "the cut-outs of its children split it: a piece hangs on its convex fold only";
+  return "";
+}
+
+}  // namespace
+
+// A fallback changes outlines (its ancestors' cut-outs), so repeat until nothing changes.
+void fall_back_split(Build& b) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (auto& s : b.prog.patches) {
+      if (s.ref.component == 0 || !b.trimmed(s.ref)) continue;
+      csg::PatchSolid trial = s;
+      assemble(b, trial, false);
+      const std::string why = split_reason(b, trial);
+      if (why.empty()) {
+        s.body = trial.body;  // final unless a later fallback changes an outline
+        continue;
+      }
+      b.patch[s.ref].trimmed = false;
+      b.prog.stats.trimmed--, b.prog.stats.fallbacks++;
+      s.shape = csg::PatchSolid::Shape::fallback;
+      s.why = why;
+      b.note("component " + std::to_string(s.ref.component) + ", " + to_string(s.ref.kind) +
+             " patch: keeps its rectangle: " + why);
+      s.doc += " Not trimmed after all (fallback to the rectangle): " + why + ".";
+      b.outline.clear();
+      b.outline_cut.clear();
+      changed = true;
+    }
+  }
+}
+
+void remove_islands(Build& b, csg::PatchSolid& s) {
+  const auto pieces = b.geo->pieces(b.prog, s.body);
+  if (pieces.size() <= 1) return;
+  std::vector<NodeP> parts{s.body};
+  std::vector<size_t> kept;
+  std::vector<Box3> islands;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    if (reaches(b.k, s.ref, pieces[i], true))
+      kept.push_back(i);
+    else
+      islands.push_back(pieces[i]);
+  }
+  // Boxes on a 1e-6 mm grid, in order of place: a piece's box comes from interval bounds of exact
+  // points, which differ in the last bits with what was computed before (and with the compiler's
+  // optimisation); the file must not.
+  const auto snap = [](const Vec3& v) {
+    return Vec3(std::round(v.x * 1e6) / 1e6, std::round(v.y * 1e6) / 1e6, std::round(v.z * 1e6) / 1e6);
+  };
+  for (Box3& box : islands) box = {snap(box.min), snap(box.max)};
+  std::sort(islands.begin(), islands.end(), [](const Box3& p, const Box3& q) {
+    return std::tie(p.min.x, p.min.y, p.min.z, p.max.x, p.max.y, p.max.z) <
+           std::tie(q.min.x, q.min.y, q.min.z, q.max.x, q.max.y, q.max.z);
+  });
+  for (const Box3& box : islands) {
+    const Box3 grown{snap(box.min - Vec3(kEps)), snap(box.max + Vec3(kEps))};
+    if (b.geo->pieces_meet(b.prog, s.body, kept, grown)) {
+      b.note(patch_name(s.ref) + ": an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
+             "] is kept: its box overlaps the hinged part");
+      continue;
+    }
+    parts.push_back(csg::box_node({grown.min.x, grown.max.x, grown.min.y, grown.max.y, grown.min.z, grown.max.z},
+                                  "island: not connected to the concave hinge, removed"));
+    b.prog.stats.islands++;
+    b.note(patch_name(s.ref) + ": removed an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
+           "], y [" + fmt_len(box.min.y) + ", " + fmt_len(box.max.y) + "]");
+  }
+  if (parts.size() > 1) s.body = csg::subtract(parts);
+}
+
+}  // namespace popup90::build
