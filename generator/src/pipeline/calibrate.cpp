@@ -53,14 +53,9 @@ CalibrateResult calibrate(const Plate& p, const CalibrateOptions& o) {
     const Mesh mesh =
         as_stored(render_to_mesh(os, scad, {}, out.scratch("calibrate.openscad.stl"), &progress, &r.seconds));
     r.report = analyze(mesh);
-    const auto fail = [&](const std::string& why) { throw Error(r.stl + ": " + why + "; not written"); };
-    if (!r.report.closed_manifold()) fail("the plate is not closed and manifold: " + r.report.summary());
-    if (r.report.components != p.pieces())
-      fail("the plate has " + std::to_string(r.report.components) + " pieces, expected " + std::to_string(p.pieces()));
-    const Box3& b = r.report.bbox;
-    if (std::fabs(b.min.z) > 1e-4) fail("the plate does not sit on the bed (z min = " + fmt_len(b.min.z) + ")");
-    if (b.max.x - b.min.x > f.bed[0] + 1e-6 || b.max.y - b.min.y > f.bed[1] + 1e-6)
-      fail("the plate does not fit the bed");
+    // The same checks as every pop-up's print (verify/printability.hpp), for its pieces and bed.
+    if (const std::string why = solid_problem("the plate", r.report, p.pieces(), &f.bed); !why.empty())
+      throw Error(r.stl + ": " + why + "; not written");
     write_stl_binary(stl, mesh);
     if (o.slice) {
       progress.say("slicing with prusa-slicer");

@@ -163,18 +163,14 @@ Generated generate(const Prepared& p, const GenerateOptions& o) {
 
 namespace {
 
-// The print solid must be one closed manifold on the bed.
+// The print solid must be one closed manifold on the bed (verify/printability.hpp, as for the
+// calibration plate); the folded pop-up, not empty.
 void validate(const Mesh& mesh, const RenderOptions& o, RenderResult& r) {
   r.report = analyze(mesh);
   if (mesh.triangles.empty()) throw Error(o.stl_path + ": the " + r.engine + " engine produced an empty mesh");
   if (o.part != "print") return;
-  if (!r.report.closed_manifold())
-    throw Error(o.stl_path + ": the print solid is not a closed manifold: " + r.report.summary());
-  if (r.report.components != 1)
-    throw Error(o.stl_path + ": the print solid falls apart into " + std::to_string(r.report.components) + " pieces");
-  if (std::fabs(r.report.bbox.min.z) > 1e-4)
-    throw Error(o.stl_path + ": the print solid does not sit on the bed (z min = " + fmt_len(r.report.bbox.min.z) +
-                ")");
+  if (const std::string why = solid_problem("the print solid", r.report); !why.empty())
+    throw Error(o.stl_path + ": " + why);
 }
 
 std::string box_text(const Box3& b) {
@@ -247,6 +243,73 @@ void check_options(const RenderOptions& o) {
         "--slice: prusa-slicer is not installed (Debian: apt install prusa-slicer), or set POPUP90_PRUSA_SLICER");
 }
 
+namespace {
+
+// The products of a validated print, one step each, in order: the ones that measure (fold check,
+// slicer, previews) fill the report, which is written last.
+struct PrintProducts {
+  const Prepared& p;
+  const RenderOptions& o;
+  OutputSet& out;
+  const std::string &stem, &scad, &stl;  // the staged .scad and STL
+  const Mesh& mesh;
+  RenderResult& r;
+  std::optional<FabricationReport> rep;
+  std::string staged(const std::string& ext) const { return out.staged(stem + ext); }
+  std::string final_path(const std::string& ext) const { return out.final_path(stem + ext); }
+};
+using ProductStep = std::pair<bool (*)(const RenderOptions&), void (*)(PrintProducts&)>;
+
+const std::vector<ProductStep>& print_product_steps() {
+  static const std::vector<ProductStep> steps{
+      {[](const RenderOptions&) { return true; },  // the flat pattern
+       [](PrintProducts& x) {
+         write_file_atomic(x.staged(".svg"), flat_pattern_svg(x.p.kin, x.p.design.print, x.mesh));
+         x.r.svg_path = x.final_path(".svg");
+       }},
+      {[](const RenderOptions&) { return true; },  // the print for slicers that read 3MF
+       [](PrintProducts& x) {
+         write_3mf(x.staged(".3mf"), x.mesh, x.p.design.name);
+         x.r.threemf_path = x.final_path(".3mf");
+       }},
+      {[](const RenderOptions&) { return true; },  // the report's figures
+       [](PrintProducts& x) {
+         ReportInputs in{x.p.design, x.p.kin, x.p.program, x.p.target ? &*x.p.target : nullptr, &x.p.target_info, {}};
+         if (x.p.target) in.bodies90 = posed_bodies(x.p, 90);
+         x.rep = make_report(in, x.mesh, x.r.engine, fs::path(x.o.stl_path).filename().string());
+       }},
+      {[](const RenderOptions& o) { return o.verify; },
+       [](PrintProducts& x) {
+         or_silent(x.o.progress).say("fold check (180 to 90 degrees) and printability");
+         x.r.verification = Verification{fold_check(x.p), check_printability(x.p.kin, x.p.design.print, x.mesh)};
+         x.rep->fold = x.r.verification->fold;
+         x.rep->printability = x.r.verification->print;
+       }},
+      {[](const RenderOptions& o) { return o.slice; },
+       [](PrintProducts& x) {
+         or_silent(x.o.progress).say("slicing with prusa-slicer");
+         const SliceRun sr = slice_with_prusa(x.stl, x.staged(".gcode"), x.o.timeout);
+         x.rep->slice = sr.estimate;
+         x.rep->slice->gcode = x.stem + ".gcode";
+         x.r.slicer_problems = sr.problems;
+       }},
+      {[](const RenderOptions& o) { return o.previews; },
+       [](PrintProducts& x) {
+         for (const auto& png : write_previews(x.scad, x.stl, {x.o.openscad, x.o.frames, x.o.progress, x.o.timeout}))
+           x.r.pngs.push_back(x.out.final_path(fs::path(png).filename().string()));
+       }},
+      {[](const RenderOptions&) { return true; },  // the report, with what the steps above measured
+       [](PrintProducts& x) {
+         write_file_atomic(x.staged(".report.md"), to_markdown(*x.rep));
+         write_file_atomic(x.staged(".report.json"), to_json(*x.rep));
+         x.r.report_path = x.final_path(".report.md");
+       }},
+  };
+  return steps;
+}
+
+}  // namespace
+
 RenderResult render(const Prepared& p, const RenderOptions& o) {
   check_options(o);
   const fs::path stl(o.stl_path);
@@ -303,33 +366,9 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
     }
     write_stl_binary(staged_stl, mesh);  // exactly what was validated
     if (o.part == "print") {
-      const auto staged = [&](const std::string& ext) { return out.staged(stem + ext); };
-      write_file_atomic(staged(".svg"), flat_pattern_svg(p.kin, p.design.print, mesh));
-      write_3mf(staged(".3mf"), mesh, p.design.name);
-      ReportInputs in{p.design, p.kin, p.program, p.target ? &*p.target : nullptr, &p.target_info, {}};
-      if (p.target) in.bodies90 = posed_bodies(p, 90);
-      FabricationReport rep = make_report(in, mesh, r.engine, stl.filename().string());
-      if (o.verify) {
-        progress.say("fold check (180 to 90 degrees) and printability");
-        r.verification = Verification{fold_check(p), check_printability(p.kin, p.design.print, mesh)};
-        rep.fold = r.verification->fold;
-        rep.printability = r.verification->print;
-      }
-      if (o.slice) {
-        progress.say("slicing with prusa-slicer");
-        const SliceRun sr = slice_with_prusa(staged_stl, staged(".gcode"), o.timeout);
-        rep.slice = sr.estimate;
-        rep.slice->gcode = stem + ".gcode";
-        r.slicer_problems = sr.problems;
-      }
-      if (o.previews)
-        for (const auto& png : write_previews(scad, staged_stl, {o.openscad, o.frames, &progress, o.timeout}))
-          r.pngs.push_back(out.final_path(fs::path(png).filename().string()));
-      write_file_atomic(staged(".report.md"), to_markdown(rep));
-      write_file_atomic(staged(".report.json"), to_json(rep));
-      r.svg_path = out.final_path(stem + ".svg");
-      r.threemf_path = out.final_path(stem + ".3mf");
-      r.report_path = out.final_path(stem + ".report.md");
+      PrintProducts pp{p, o, out, stem, scad, staged_stl, mesh, r, {}};
+      for (const auto& [wanted, step] : print_product_steps())
+        if (wanted(o)) step(pp);
     }
     r.scad_path = out.final_path(p.design.name + ".scad");
     r.files = out.commit();

@@ -148,4 +148,17 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
   return r;
 }
 
+std::string solid_problem(const std::string& what, const MeshReport& r, size_t pieces,
+                          const std::array<double, 3>* bed) {
+  if (r.triangles == 0) return what + " is empty";
+  if (!r.closed_manifold()) return what + " is not a closed manifold: " + r.summary();
+  if (r.components != pieces)
+    return pieces == 1 ? what + " falls apart into " + std::to_string(r.components) + " pieces"
+                       : what + " has " + std::to_string(r.components) + " pieces, expected " + std::to_string(pieces);
+  if (std::fabs(r.bbox.min.z) > 1e-4) return what + " does not sit on the bed (z min = " + fmt_len(r.bbox.min.z) + ")";
+  if (bed && (r.bbox.max.x - r.bbox.min.x > (*bed)[0] + 1e-6 || r.bbox.max.y - r.bbox.min.y > (*bed)[1] + 1e-6))
+    return what + " does not fit the bed (" + fmt_len((*bed)[0]) + " x " + fmt_len((*bed)[1]) + " mm)";
+  return "";
+}
+
 }  // namespace popup90

@@ -2,6 +2,7 @@
 // and at least a nozzle long, no material strip between cut-outs is thinner than the nozzle,
 // the print fits the bed and is one closed manifold.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,11 @@ struct Printability {
 
 // `print`: the stored print mesh (bed at z = 0).
 Printability check_printability(const Kinematics& k, const PrintParams& p, const Mesh& print);
+
+// What keeps a solid from the printer ("": nothing), for every print popup90 writes (a pop-up,
+// the calibration plate): not empty, closed and manifold, in `pieces` pieces, on the bed (z min
+// = 0) and, given a bed (x, y, z in mm), within its x and y. `what` names it: "the print solid", "the plate".
+std::string solid_problem(const std::string& what, const MeshReport& r, size_t pieces = 1,
+                          const std::array<double, 3>* bed = nullptr);
 
 }  // namespace popup90
