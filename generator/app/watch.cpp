@@ -58,15 +58,15 @@ struct Update {
   int rc = kBadInput;  // of this update: 0 written, 1 violations, 2 bad input
 };
 
-// `engine` carries the solids of the last update to the next: an edit re-evaluates only the nodes
-// it changed (csg/node_key.hpp).
+// `engine` carries the solids of the last update to the next (an edit re-evaluates only the nodes
+// it changed, csg/node_key.hpp), `targets` the target as read and cleaned.
 Update regenerate(const WatchArgs& a, const std::map<std::string, double>& overrides,
-                  std::shared_ptr<NativeEngine>& engine) {
+                  std::shared_ptr<NativeEngine>& engine, TargetCache& targets) {
   Update u;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     // Freed at the end of each update: a watch session runs for hours.
-    auto p = std::make_unique<Prepared>(prepare(a.design, overrides, nullptr, Upto::checks));
+    auto p = std::make_unique<Prepared>(prepare(a.design, overrides, nullptr, Upto::checks, &targets));
     u.name = p->design.name;
     if (p->target) u.target = p->target_info.path;
     u.lines = violation_lines(a.design, p->violations);
@@ -112,6 +112,7 @@ int watch(const WatchArgs& a) {
   const auto pause = std::chrono::duration<double>(a.interval);
   int rc = 0;
   std::shared_ptr<NativeEngine> engine;
+  TargetCache targets;
   for (int updates = 0; a.count == 0 || updates < a.count;) {
     const Stamp ds = stamp(a.design), ts = target.empty() ? Stamp{0, -1} : stamp(target);
     if (ds == design_seen && ts == target_seen) {
@@ -122,7 +123,7 @@ int watch(const WatchArgs& a) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (stamp(a.design) != ds) continue;
     design_seen = ds;
-    const Update u = regenerate(a, overrides, engine);
+    const Update u = regenerate(a, overrides, engine, targets);
     if (!u.target.empty()) target = u.target;
     target_seen = target.empty() ? Stamp{0, -1} : stamp(target);
     for (const auto& l : u.lines) std::printf("[%s] %s\n", now().c_str(), terminal_text(l).c_str());

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 #include <thread>
 
 #include "checks.hpp"
@@ -154,4 +155,69 @@ TEST_CASE("design loop: watch regenerates on each change; refused edits leave th
   CHECK(r.volume == doctest::Approx(n.volume).epsilon(1e-6));
   CHECK(r.bbox.max.y == doctest::Approx(n.bbox.max.y).epsilon(1e-6));
   CHECK(load_design((dir / "valid.popup.json").string()).components[0].width == 30);
+}
+
+TEST_CASE("design loop: watch reuses what an edit left alone, and writes what a fresh generate writes") {
+  // Between updates watch keeps the native engine's solids (keyed by content) and the target as
+  // read: after an edit of the design and then of the target file, its .scad must be the one a
+  // fresh process makes of the same files.
+  const fs::path dir = scratch("watch_target");
+  const fs::path src = fs::path(POPUP90_SOURCE_DIR) / "examples/bunny";
+  REQUIRE_MESSAGE(fs::exists(src / "bunny.off"), "examples/bunny/bunny.off is missing: run scripts/make_targets.sh");
+  const std::string design = (dir / "bunny.popup.json").string(), out = (dir / "out").string();
+  fs::copy_file(src / "bunny.popup.json", design, fs::copy_options::overwrite_existing);
+  fs::copy_file(src / "bunny.off", dir / "bunny.off", fs::copy_options::overwrite_existing);
+  const std::string log = (dir / "watch.log").string();
+  // Bounded, and joined on every way out of the test (a failed REQUIRE too).
+  std::thread watcher([&] {
+    std::system(
+        ("timeout 120 " + bin + " watch " + design + " -o " + out + " --count 3 --interval 0.05 > " + log + " 2>&1")
+            .c_str());
+  });
+  struct Join {
+    std::thread& t;
+    ~Join() {
+      if (t.joinable()) t.join();
+    }
+  } join{watcher};
+  const fs::path scad = fs::path(out) / "bunny.scad";
+  auto wait_for = [&](const std::function<bool()>& ok) {
+    for (int i = 0; i < 1200 && !ok(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    return ok();
+  };
+  REQUIRE(wait_for([&] { return fs::exists(scad); }));
+  const std::string first = read_text_file(scad.string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));      // a new modification time
+  REQUIRE(run(bin + " resize " + design + " 7 --width 4").rc == 0);  // a leaf (4.5 mm wide)
+  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != first; }));
+  const std::string resized = read_text_file(scad.string());
+  // The target shrinks by 3 % about the origin of its file: another mesh, same design file.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  std::string off;
+  {
+    std::istringstream in(read_text_file((src / "bunny.off").string()));
+    std::string line;
+    std::getline(in, line), off += line + "\n";
+    std::getline(in, line), off += line + "\n";
+    const int nv = std::stoi(line);
+    for (int i = 0; i < nv && std::getline(in, line); ++i) {
+      std::istringstream v(line);
+      double x, y, z;
+      v >> x >> y >> z;
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", 0.97 * x, 0.97 * y, 0.97 * z);
+      off += buf;
+    }
+    while (std::getline(in, line)) off += line + "\n";
+  }
+  write_file_atomic((dir / "bunny.off").string(), off);
+  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != resized; }));
+  watcher.join();
+  const std::string w = read_text_file(log);
+  INFO(w);
+  CHECK(std::count(w.begin(), w.end(), '\n') >= 4);
+  REQUIRE(run(bin + " generate " + design + " -o " + (dir / "fresh").string()).rc == 0);
+  CHECK(read_text_file((dir / "fresh" / "bunny.scad").string()) == read_text_file(scad.string()));
+  CHECK(read_text_file((dir / "fresh" / "bunny.target.stl").string()) ==
+        read_text_file((fs::path(out) / "bunny.target.stl").string()));
 }

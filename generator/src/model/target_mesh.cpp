@@ -164,13 +164,18 @@ bool mesh_of(Soup& s, SM& sm) {
 
 }  // namespace
 
-Mesh read_target(const Design& d, TargetInfo* info) {
-  if (!d.target) throw Error("internal: read_target on a design without target");
-  const Target& t = *d.target;
-  fs::path p(t.file);
+std::string target_path(const Design& d) {
+  if (!d.target) throw Error("internal: target_path on a design without target");
+  fs::path p(d.target->file);
   // Beside the design file itself: a design opened through a symbolic link finds its own target.
   if (p.is_relative()) p = fs::path(resolve_links(d.source_path)).parent_path() / p;
-  const std::string path = p.lexically_normal().string();
+  return p.lexically_normal().string();
+}
+
+Mesh read_target(const Design& d, TargetInfo* info) {
+  const std::string path = target_path(d);
+  const Target& t = *d.target;
+  const fs::path p(path);
   const std::string where = d.source_path + ": target.file: " + path;
   std::error_code ec;
   if (const std::string why = file_problem(path); !why.empty()) throw Error(where + ": " + why);

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <sys/stat.h>
+
 #include "popup90/base/error.hpp"
 #include "popup90/base/files.hpp"
 #include "popup90/base/output_set.hpp"
@@ -49,14 +51,38 @@ void parse_define(const std::string& def, std::map<std::string, double>& overrid
   overrides[name] = v;
 }
 
+namespace {
+// What the target read from the design depends on: the file as it is and its placement.
+std::string target_key(const Design& d) {
+  const std::string path = target_path(d);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return "";  // read_target says what is wrong
+  char k[512];
+  const Target& t = *d.target;
+  std::snprintf(k, sizeof k, "%lld %lld.%09ld %.17g %c %.17g %.17g %.17g %.17g %.17g %.17g",
+                static_cast<long long>(st.st_size), static_cast<long long>(st.st_mtim.tv_sec), st.st_mtim.tv_nsec,
+                t.scale, t.up, t.translate[0], t.translate[1], t.translate[2], d.base.width, d.base.height,
+                d.base.depth);
+  return path + "\n" + k;
+}
+}  // namespace
+
 Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides, Progress* progress,
-                 Upto upto) {
+                 Upto upto, TargetCache* targets) {
   Design d = load_design(design_path);
   set_print_values(d.print, overrides);
   check_print_params(d.print, overrides.empty() ? design_path + ": print." : "");
   Kinematics k(d);
   Prepared p{d, k, std::nullopt, {}, check_constraints(d, k), {}, 0, nullptr};
-  if (d.target) p.target = load_target(d, &p.target_info);
+  if (d.target) {
+    const std::string key = targets ? target_key(d) : "";
+    if (!key.empty() && key == targets->key) {
+      p.target = targets->mesh, p.target_info = targets->info;
+    } else {
+      p.target = load_target(d, &p.target_info);
+      if (!key.empty()) *targets = {key, *p.target, p.target_info};
+    }
+  }
   double m = std::numeric_limits<double>::infinity();
   for (const auto& g : k.components())
     if (g.id != 0) m = std::min({m, g.a, g.b, g.attached.w - g.b, g.attached.v - g.a});

@@ -27,5 +27,7 @@ constexpr size_t kMaxTargetTriangles = 300000;
 Mesh load_target(const Design& d, TargetInfo* info = nullptr);
 // The same without requiring the target to meet the base box (popup90 init fits a base to it).
 Mesh read_target(const Design& d, TargetInfo* info = nullptr);
+// The file the design's target names, resolved beside the design file itself (through links).
+std::string target_path(const Design& d);
 
 }  // namespace popup90

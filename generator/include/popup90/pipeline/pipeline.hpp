@@ -33,10 +33,17 @@ struct Prepared {
   std::shared_ptr<NativeEngine> engine;  // answered the builder's questions; renders natively
 };
 enum class Upto { checks, program };
+// The last target prepare() read, for the next call (watch): while the file (path, size,
+// modification time) and its placement in the base stay the same, it is not read and cleaned again.
+struct TargetCache {
+  std::string key;
+  Mesh mesh;
+  TargetInfo info;
+};
 // Loads the design and its target and checks the constraints; with Upto::program also builds the
 // CSG program (the generator's decisions), telling `progress` (null: nobody) what it builds.
 Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {},
-                 Progress* progress = nullptr, Upto upto = Upto::program);
+                 Progress* progress = nullptr, Upto upto = Upto::program, TargetCache* targets = nullptr);
 // Builds p.program (what prepare does with Upto::program) and gives p its native engine: `reuse`
 // if it serves the design's print parameters and target (watch: the solids of the last build that
 // an edit did not change are found again), else a new one.
