@@ -18,6 +18,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Polls `ok` every 25 ms for up to `seconds`; its last answer.
+bool wait_for(const std::function<bool()>& ok, double seconds) {
+  for (int i = 0; i < seconds * 40 && !ok(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  return ok();
+}
+
 // The shell block that follows the tutorial marker in README.md.
 std::string tutorial_script() {
   const std::string readme = read_text_file(std::string(POPUP90_SOURCE_DIR) + "/README.md");
@@ -118,15 +124,11 @@ TEST_CASE("design loop: watch regenerates on each change; refused edits leave th
     std::system((bin + " watch " + design + " -o " + out + " --count 3 --interval 0.05 > " + log + " 2>&1").c_str());
   });
   const fs::path scad = fs::path(out) / "d.scad";
-  auto wait_for = [&](const std::function<bool()>& ok) {
-    for (int i = 0; i < 400 && !ok(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    return ok();
-  };
-  REQUIRE(wait_for([&] { return fs::exists(scad); }));
+  REQUIRE(wait_for([&] { return fs::exists(scad); }, 10));
   const std::string first = read_text_file(scad.string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a new modification time
   REQUIRE(run(bin + " resize " + design + " 1 --width 30").rc == 0);
-  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != first; }));
+  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != first; }, 10));
   const std::string second = read_text_file(scad.string());
   write_file_atomic((dir / "valid.popup.json").string(), read_text_file(design));
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));
@@ -181,15 +183,11 @@ TEST_CASE("design loop: watch reuses what an edit left alone, and writes what a 
     }
   } join{watcher};
   const fs::path scad = fs::path(out) / "bunny.scad";
-  auto wait_for = [&](const std::function<bool()>& ok) {
-    for (int i = 0; i < 1200 && !ok(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    return ok();
-  };
-  REQUIRE(wait_for([&] { return fs::exists(scad); }));
+  REQUIRE(wait_for([&] { return fs::exists(scad); }, 30));
   const std::string first = read_text_file(scad.string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));      // a new modification time
   REQUIRE(run(bin + " resize " + design + " 7 --width 4").rc == 0);  // a leaf (4.5 mm wide)
-  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != first; }));
+  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != first; }, 30));
   const std::string resized = read_text_file(scad.string());
   // The target shrinks by 3 % about the origin of its file: another mesh, same design file.
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));
@@ -211,7 +209,7 @@ TEST_CASE("design loop: watch reuses what an edit left alone, and writes what a 
     while (std::getline(in, line)) off += line + "\n";
   }
   write_file_atomic((dir / "bunny.off").string(), off);
-  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != resized; }));
+  REQUIRE(wait_for([&] { return read_text_file(scad.string()) != resized; }, 30));
   watcher.join();
   const std::string w = read_text_file(log);
   INFO(w);

@@ -390,10 +390,6 @@ EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_f
 }
 }  // namespace
 
-namespace {
-Solid box_solid(const Box3& b) { return wrap(box_mesh(b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z)); }
-}  // namespace
-
 // The 2D outline of an outline cut: projection of its solids, offset by g (miter, as OpenSCAD's
 // offset(delta)), with its fill polygons, within the band.
 ClipperLib::Paths NativeEngine::State::outline_rings(Request& rq, const csg::Node& n) {
@@ -602,7 +598,8 @@ bool NativeEngine::pieces_meet(const csg::Program& prog, const csg::NodeP& n, co
   const auto& all = st_->pieces(rq, n);
   ESM kept;
   for (size_t i : which) kept = boolean(kept, all.at(i).impl().m, Bool::unite);
-  return boolean(kept, box_solid(box).impl().m, Bool::intersect).number_of_faces() > 0;
+  const ESM b = box_mesh(box.min.x, box.max.x, box.min.y, box.max.y, box.min.z, box.max.z);
+  return boolean(kept, b, Bool::intersect).number_of_faces() > 0;
 }
 
 std::vector<Ring> NativeEngine::shadow(const csg::Program& prog, const csg::NodeP& n) {
