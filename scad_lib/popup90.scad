@@ -60,6 +60,8 @@ module p90_highlight(on) {
 //   translates by M(pivot) - M180(pivot); a vertical patch rotates about X by 180 - theta around the
 //   flat position of its concave fold and moves with it. pivot is the patch's concave-fold origin in
 //   the popped-up (theta = 90) frame.
+//   Reference: Kinematics::pose (generator/include/popup90/model/kinematics.hpp), which the
+//   native engine's exact poses are tested against (tests/unit/test_node_keys.cpp).
 // Arguments:
 //   kind = "vertical" or "horizontal".
 //   pivot = concave fold origin [x, y, z] at theta = 90.
@@ -85,6 +87,8 @@ module p90_pose(kind, pivot, theta) {
 //   unions overlap instead of touching. The full-thickness body stops hinge[0] short of the
 //   concave end and hinge[1] short of the far end; with bevel = true its underside rises at 45°
 //   to the far end, so two patches meeting at a convex fold close in a mitre when folded to 90°.
+//   Reference: csg::slab_profile (generator/src/csg/csg.cpp), the polygon the native engine
+//   extrudes and the analytic volume integrates; this is the same union of web and body.
 // Arguments:
 //   x = [x0, x1] extent along the folds.
 //   y = [concave end, far end] in the unfolded coordinate.
@@ -174,6 +178,8 @@ module p90_box(x, y, z) {
 //   trimmed patches, flat frame) projected onto the bed, offset by g, kept within the band
 //   x in [x[0], x[1]], y in [y[0], y[1]] (so it never crosses the component's own concave
 //   hinges), through the slab from z = -T - 1 up to top. Subtract it from a patch.
+//   Reference: its offset(delta = g) (mitred) is what the native engine's outline_rings()
+//   matches with Clipper's mitre join on the same projection.
 // Arguments:
 //   x = [x0, x1] band along the folds (the component's width widened by g).
 //   y = [y0, y1] band across the folds (the component's flat footprint).

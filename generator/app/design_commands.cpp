@@ -129,7 +129,7 @@ int render_command(const DesignArgs& a) {
   build(p, &progress);
   const RenderResult r = render(p, o);
   if (p.target) {
-    const auto& st = p.program.stats;
+    const auto& st = p.notes.stats;
     std::string repairs;
     for (const auto& x : p.target_info.repairs) repairs += (repairs.empty() ? " (repaired: " : "; ") + x;
     if (!repairs.empty()) repairs += ")";
@@ -138,7 +138,7 @@ int render_command(const DesignArgs& a) {
         "%.0f mm3\n",
         p.target_info.path.c_str(), p.target_info.triangles, repairs.c_str(), st.patches, st.trimmed, st.fallbacks,
         st.islands, st.relief_volume);
-    for (const auto& n : p.program.notes) std::printf("  %s\n", n.c_str());
+    for (const auto& n : p.notes.decisions) std::printf("  %s\n", n.c_str());
   }
   std::printf("wrote %s: %s (%s: %.1f s)\n", a.out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
   if (!r.report_path.empty())

@@ -66,7 +66,7 @@ inline double measured_thickness(const Mesh& m, double x, double y, double* top)
 
 inline double expected_thickness(const csg::Program& prog, const PrintParams& p, double x, double y) {
   double t = 0;
-  for (const auto& s : prog.patches) t += csg::analytic_thickness(s, p, x, y);
+  for (const auto& s : prog.patches) t += csg::analytic_thickness(csg::planar_body(s.body).value(), p, x, y);
   return t;
 }
 

@@ -38,7 +38,7 @@ void check_print(const std::string& name, const Mesh& m) {
   CHECK(r.bbox.max.z > prep.design.print.T + 1);  // relief rises above the slabs
   CHECK(r.bbox.max.z <= prep.design.print.T + std::max(prep.design.base.height, prep.design.base.depth));
   int trimmed = 0, fallback = 0;
-  for (const auto& n : prep.program.notes) fallback += n.find("keeps its rectangle") != std::string::npos;
+  for (const auto& n : prep.notes.decisions) fallback += n.find("keeps its rectangle") != std::string::npos;
   for (const auto& m : prep.program.modules) trimmed += m.name.rfind("trimmed_", 0) == 0;
   MESSAGE(name << ": " << prep.design.components.size() * 2 << " patches, " << trimmed << " trimmed, " << fallback
                << " fallen back; volume " << r.volume << " mm3");
@@ -60,7 +60,7 @@ TEST_CASE("the torus keeps its hole: trimmed ring, no material behind it") {
   fs::remove_all(out);
   const Mesh m = render_with("torus", "native", out);
   const Prepared prep = prepare(example("torus"));
-  CHECK(prep.program.notes.empty());  // nothing fell back
+  CHECK(prep.notes.decisions.empty());  // nothing fell back
   // The hole's centre (x 50, height 27 on V(1)) unfolds to y' = Y_V + 27: no material there,
   // while the ring around it (height 27 + 20) has slab and relief.
   const auto& c = prep.kin.component(1);

@@ -39,7 +39,7 @@ TEST_SUITE("csg") {
   TEST_CASE("analytic volume of one component matches the hand formula") {
     const Design d = test::make_design({80, 50, 40}, {{1, 0, FoldKind::base, 20, 40, 30, 20}});
     const Kinematics k(d);
-    const csg::Program prog = build_program(d, k);
+    const csg::Program prog = build_program(d, k).program;
     const PrintParams p = d.print;
     const double T = p.T, Tf = p.T_f, gf = p.g_f, g = p.g;
     // Base: (card minus the hole of width 40 + 2g over the footprint length 50) x T, minus the
@@ -56,11 +56,11 @@ TEST_SUITE("csg") {
   TEST_CASE("the builder cuts every component out of every ancestor patch it overlaps") {
     const Design d = test::tree_design();
     const Kinematics k(d);
-    const csg::Program prog = build_program(d, k);
+    const csg::Program prog = build_program(d, k).program;
     REQUIRE(prog.patches.size() == 2 + 2 * d.components.size());
     auto cuts_of = [&](const std::string& module) {
       for (const auto& s : prog.patches)
-        if (s.module == module) return s.cuts.size();
+        if (s.module == module) return csg::planar_body(s.body).value().cuts.size();
       FAIL("no module " << module);
       return size_t{0};
     };

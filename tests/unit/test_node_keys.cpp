@@ -3,8 +3,10 @@
 // program between calls.
 #include <doctest/doctest.h>
 
+#include "helpers.hpp"
 #include "popup90/csg/csg.hpp"
 #include "popup90/csg/node_key.hpp"
+#include "popup90/model/kinematics.hpp"
 #include "popup90/native/native_engine.hpp"
 
 using namespace popup90;
@@ -90,5 +92,44 @@ TEST_SUITE("csg") {
     CHECK(e.volume(prog, csg::unite({csg::subtract({slab, cut(5, 10), cut(30, 36), cut(300, 301)}), box(60, 61)})) ==
           doctest::Approx(5000 - 660 + 100));
     CHECK(e.computed() == after + 3);  // the moved box, box(60, 61) and the union
+  }
+
+  // The fold pose has one reference, the fold model (Kinematics::pose, paper Eq. 1); the native
+  // engine's exact to_flat / to_folded must be it at 180° / its inverse, for every patch.
+  TEST_CASE("the native engine's exact poses are the fold model's") {
+    const Design d = test::tree_design();
+    const Kinematics k(d);
+    NativeEngine engine(d.print, nullptr);
+    const csg::Program prog;
+    for (const auto& c : k.components()) {
+      for (PatchKind kind : {PatchKind::vertical, PatchKind::horizontal}) {
+        const PatchRef r{c.id, kind};
+        CAPTURE(patch_name(r));
+        // A box at 90° on the patch's rectangle, 1 mm thick on its inner side.
+        const auto q = k.rect90(r);
+        Box3 b{q[0], q[0]};
+        for (const Vec3& v : q) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
+        b.min -= Vec3(0.5), b.max += Vec3(0.5);
+        const csg::NodeP at90 = csg::box_node({b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z});
+        const Mesh flat = engine.eval(prog, csg::to_flat(kind, k.pivot(r), at90)).mesh();
+        const Pose to_flat = k.pose(r, 180);
+        Box3 want{to_flat.apply(b.min), to_flat.apply(b.min)};
+        for (int i = 0; i < 8; ++i) {
+          const Vec3 v =
+              to_flat.apply({(i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z});
+          want.min = glm::min(want.min, v), want.max = glm::max(want.max, v);
+        }
+        const Box3 got = analyze(flat).bbox;
+        for (int a = 0; a < 3; ++a) {
+          CHECK(got.min[a] == doctest::Approx(want.min[a]).epsilon(1e-12));
+          CHECK(got.max[a] == doctest::Approx(want.max[a]).epsilon(1e-12));
+        }
+        // And back: to_folded undoes it exactly.
+        const Mesh back =
+            engine.eval(prog, csg::to_folded(kind, k.pivot(r), csg::to_flat(kind, k.pivot(r), at90))).mesh();
+        CHECK(analyze(back).bbox.min == b.min);
+        CHECK(analyze(back).bbox.max == b.max);
+      }
+    }
   }
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "popup90/build/builder.hpp"
 #include "popup90/csg/csg.hpp"
 #include "popup90/csg/geometry.hpp"
 #include "popup90/model/design.hpp"
@@ -22,10 +23,11 @@ inline const Expr g = Expr::of(csg::g), g_f = Expr::of(csg::g_f);
 
 // What the steps know of one patch beside its csg::PatchSolid.
 struct PatchState {
-  bool trimmed = false;      // its trimming holds (else it keeps its rectangle)
-  NodeP slab90, webs;        // what its trimming is made of: bare slab, hinge webs (90° frame)
-  NodeP sweep, relief;       // calls of its sweep region and relief modules (null: no relief)
-  std::vector<Ring> shadow;  // the flat shadow of its trimming, once a child asked
+  bool trimmed = false;        // its trimming holds (else it keeps its rectangle)
+  NodeP slab90, webs;          // what its trimming is made of: bare slab, hinge webs (90° frame)
+  NodeP sweep, relief;         // calls of its sweep region and relief modules (null: no relief)
+  std::vector<Ring> shadow;    // the flat shadow of its trimming, once a child asked
+  std::vector<csg::Cut> gaps;  // its own gaps: overhangs past its support (slab_patch)
 };
 
 struct Build {
@@ -36,6 +38,7 @@ struct Build {
   csg::Geometry* const geo;  // answers the decisions (with a target)
   const double top;          // upper z of cuts through everything above a slab
   csg::Program prog;
+  BuildNotes notes;
   std::map<PatchRef, PatchState> patch;
   std::map<int, std::vector<NodeP>> outline;  // component -> its flat solids for outline cuts
   std::map<int, NodeP> outline_cut;           // component -> its outline cut-out (holes filled)
@@ -43,7 +46,7 @@ struct Build {
 
   bool trimmed(PatchRef r) const;
   csg::PatchSolid* solid(PatchRef r);
-  void note(const std::string& s) { prog.notes.push_back(s); }
+  void note(const std::string& s) { notes.decisions.push_back(s); }
   void tell(const std::string& s) const {
     if (progress) progress(s);
   }
@@ -56,7 +59,7 @@ inline std::string sweep_module(PatchRef r) { return "sweep_" + short_name(r); }
 inline std::string relief_module(PatchRef r) { return "relief_" + short_name(r); }
 
 // The steps, in the order build_program takes them.
-csg::PatchSolid slab_patch(const Build& b, PatchRef r);   // slabs.cpp: slab, doc, overhang gaps
+csg::PatchSolid slab_patch(Build& b, PatchRef r);         // slabs.cpp: slab, doc, overhang gaps
 void trim(Build& b, csg::PatchSolid& s);                  // trim.cpp: outline trimming
 void segment(Build& b);                                   // relief.cpp: spatial segmentation, relief
 void merge_sweeps(Build& b);                              // trim.cpp: trimming ∪ relief met once

@@ -58,8 +58,8 @@ bool reaches(const Kinematics& k, PatchRef r, const Box3& b, bool concave_end) {
 
 }  // namespace build
 
-csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* target, csg::Geometry* geometry,
-                           const std::function<void(const std::string&)>& progress) {
+Built build_program(const Design& d, const Kinematics& k, const Mesh* target, csg::Geometry* geometry,
+                    const std::function<void(const std::string&)>& progress) {
   using namespace build;
   if (target && !geometry) throw Error("internal: a pop-up with a target is built with a geometry oracle");
   Build b(d, k, target != nullptr, geometry);
@@ -67,8 +67,8 @@ csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* tar
   std::vector<PatchRef> refs{{0, PatchKind::vertical}, {0, PatchKind::horizontal}};
   for (const auto& c : d.components)
     refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
-  for (const PatchRef& r : refs) b.prog.patches.push_back(slab_patch(b, r));
-  b.prog.stats.patches = static_cast<int>(refs.size()) - 2;
+  for (const PatchRef& r : refs) b.prog.patches.push_back(slab_patch(b, r)), b.notes.patches[r];
+  b.notes.stats.patches = static_cast<int>(refs.size()) - 2;
   if (target) {
     std::vector<csg::Interval> ranges;
     for (const auto& c : k.components())
@@ -99,7 +99,7 @@ csg::Program build_program(const Design& d, const Kinematics& k, const Mesh* tar
     unused.push_back(b.trimmed(s.ref) ? relief_module(s.ref) : trimming_module(s.ref));
   std::erase_if(b.prog.modules,
                 [&](const csg::Module& m) { return std::find(unused.begin(), unused.end(), m.name) != unused.end(); });
-  return std::move(b.prog);
+  return {std::move(b.prog), std::move(b.notes)};
 }
 
 }  // namespace popup90

@@ -88,9 +88,8 @@ void assemble(Build& b, csg::PatchSolid& s, bool final) {
   } else {
     const NodeP laid = csg::to_flat(s.ref.kind, s.pivot, at90);
     parts.push_back(trimmed ? laid : csg::unite({csg::slab_node(s.slab), laid}));
-    s.planar = false;
   }
-  for (const auto& c : s.cuts) parts.push_back(csg::cut_node(c, top));
+  for (const auto& c : b.patch[s.ref].gaps) parts.push_back(csg::cut_node(c, top));
   for (const auto& c : unsupported_cuts(b, s.ref)) parts.push_back(csg::cut_node(c, b.top));
   // Cut-outs of descendants overlapping this patch in the flat state.
   std::vector<Rect> made;
@@ -113,14 +112,12 @@ void assemble(Build& b, csg::PatchSolid& s, bool final) {
                                fill);
       }
       parts.push_back(cut);
-      s.planar = false;
       continue;
     }
     if (std::any_of(made.begin(), made.end(), [&](const Rect& m) { return contains(m, f); })) continue;
     made.push_back(f);
     csg::Cut c = band;
     c.why = "cut-out of component " + std::to_string(dg.id) + " (footprint widened by g in x)";
-    if (s.planar) s.cuts.push_back(c);
     parts.push_back(csg::cut_node(c, top));
   }
   s.body = parts.size() == 1 ? parts[0] : csg::subtract(parts);

@@ -38,9 +38,11 @@ void fall_back_split(Build& b) {
         continue;
       }
       b.patch[s.ref].trimmed = false;
-      b.prog.stats.trimmed--, b.prog.stats.fallbacks++;
-      s.shape = csg::PatchSolid::Shape::fallback;
-      s.why = why;
+      b.notes.stats.trimmed--, b.notes.stats.fallbacks++;
+      PatchNotes& pn = b.notes.patches[s.ref];
+      pn.shape = PatchNotes::Shape::fallback;
+      pn.why = why;
+      pn.hinge_concave = pn.hinge_convex = 0;
       b.note("component " + std::to_string(s.ref.component) + ", " + to_string(s.ref.kind) +
              " patch: keeps its rectangle: " + why);
       s.doc += " Not trimmed after all (fallback to the rectangle): " + why + ".";
@@ -83,7 +85,7 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
     }
     parts.push_back(csg::box_node({grown.min.x, grown.max.x, grown.min.y, grown.max.y, grown.min.z, grown.max.z},
                                   "island: not connected to the concave hinge, removed"));
-    b.prog.stats.islands++;
+    b.notes.stats.islands++;
     b.note(patch_name(s.ref) + ": removed an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
            "], y [" + fmt_len(box.min.y) + ", " + fmt_len(box.max.y) + "]");
   }

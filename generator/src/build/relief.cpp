@@ -27,8 +27,8 @@ void add_relief(Build& b, PatchRef r, const csg::Box& region, const std::vector<
     return;
   }
   const double volume = b.geo->volume(b.prog, relief);
-  b.prog.stats.relief_volume += volume;
-  if (csg::PatchSolid* s = b.solid(r)) s->relief_volume = volume;
+  b.notes.stats.relief_volume += volume;
+  b.notes.patches[r].relief_volume = volume;
   PatchState& st = b.patch[r];
   st.relief = relief;
   st.sweep = csg::call(sweep);

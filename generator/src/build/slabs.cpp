@@ -5,7 +5,7 @@
 
 namespace popup90::build {
 
-csg::PatchSolid slab_patch(const Build& b, PatchRef r) {
+csg::PatchSolid slab_patch(Build& b, PatchRef r) {
   const ComponentGeometry& cg = b.k.component(r.component);
   const Rect fr = b.k.flat_rect(r);
   csg::PatchSolid s;
@@ -30,12 +30,13 @@ csg::PatchSolid slab_patch(const Build& b, PatchRef r) {
   const ComponentGeometry& sg = b.k.component(sup.component);
   // Past the web's lip as well (g ≥ g_f covers the web), so no flap of it is left.
   const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - g, y1 = vert ? Expr(yc + kBlock) + g : Expr(yc + 1.0);
+  std::vector<csg::Cut>& gaps = b.patch[r].gaps;
   if (cg.x1 - sg.x1 > kOverhangTol)
-    s.cuts.push_back({sg.x1, cg.x1 + 1.0, y0, y1,
-                      "overhang beyond " + patch_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
+    gaps.push_back({sg.x1, cg.x1 + 1.0, y0, y1,
+                    "overhang beyond " + patch_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
   if (sg.x0 - cg.x0 > kOverhangTol)
-    s.cuts.push_back({cg.x0 - 1.0, sg.x0, y0, y1,
-                      "overhang beyond " + patch_name(sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, gap g"});
+    gaps.push_back({cg.x0 - 1.0, sg.x0, y0, y1,
+                    "overhang beyond " + patch_name(sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, gap g"});
   return s;
 }
 

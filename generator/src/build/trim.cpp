@@ -74,10 +74,11 @@ void trim(Build& b, csg::PatchSolid& s) {
       why = "its convex hinge would be " + fmt_len(convex) + " mm long (< nozzle)";
   }
   st.trimmed = why.empty();
-  (why.empty() ? b.prog.stats.trimmed : b.prog.stats.fallbacks)++;
-  s.shape = why.empty() ? csg::PatchSolid::Shape::trimmed : csg::PatchSolid::Shape::fallback;
-  s.why = why;
-  if (why.empty()) s.hinge_concave = concave_len, s.hinge_convex = convex_len;
+  (why.empty() ? b.notes.stats.trimmed : b.notes.stats.fallbacks)++;
+  PatchNotes& pn = b.notes.patches[s.ref];
+  pn.shape = why.empty() ? PatchNotes::Shape::trimmed : PatchNotes::Shape::fallback;
+  pn.why = why;
+  if (why.empty()) pn.hinge_concave = concave_len, pn.hinge_convex = convex_len;
   if (!why.empty()) {
     b.note("component " + std::to_string(cg.id) + ", " + to_string(s.ref.kind) + " patch: keeps its rectangle: " + why);
     s.doc += " Not trimmed (fallback to the rectangle): " + why + ".";

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "popup90/base/error.hpp"
+
 namespace popup90::csg {
 
 Expr Expr::operator+(const Expr& o) const {
@@ -27,33 +29,53 @@ double Expr::eval(const PrintParams& p) const {
   return r;
 }
 
-double analytic_thickness(const PatchSolid& s, const PrintParams& p, double x, double y) {
-  const Slab& b = s.slab;
+double slab_depth(const Slab& s, const PrintParams& p, double at) {
+  // The profile's top edge is t = 0; the deepest point of its other edges over `at` is the depth.
+  const auto pts = slab_profile(s, p);
+  double depth = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const auto& a = pts[i];
+    const auto& b = pts[(i + 1) % pts.size()];
+    if (a[0] == b[0] || at < std::min(a[0], b[0]) || at > std::max(a[0], b[0])) continue;
+    depth = std::max(depth, a[1] + (b[1] - a[1]) * (at - a[0]) / (b[0] - a[0]));
+  }
+  return depth;
+}
+
+std::optional<PlanarBody> planar_body(const NodeP& body) {
+  if (body->op == Node::Op::slab) return PlanarBody{body->slab, {}};
+  if (body->op != Node::Op::subtract || body->kids.empty() || body->kids[0]->op != Node::Op::slab) return {};
+  PlanarBody out{body->kids[0]->slab, {}};
+  for (size_t i = 1; i < body->kids.size(); ++i) {
+    if (body->kids[i]->op != Node::Op::cut) return {};
+    out.cuts.push_back(body->kids[i]->cut);
+  }
+  return out;
+}
+
+double analytic_thickness(const PlanarBody& pb, const PrintParams& p, double x, double y) {
+  const Slab& b = pb.slab;
   if (x < b.x0 || x > b.x1) return 0;
   const double dir = b.y_far >= b.y_concave ? 1.0 : -1.0;
   const double L = std::fabs(b.y_far - b.y_concave), t = (y - b.y_concave) * dir;
   if (t < 0 || t > L) return 0;
-  for (const Cut& c : s.cuts)
+  for (const Cut& c : pb.cuts)
     if (x > c.x0.eval(p) && x < c.x1.eval(p) && y > c.y0.eval(p) && y < c.y1.eval(p)) return 0;
-  double th = p.T_f;
-  if (t >= b.hinge_concave.eval(p) && t <= L - b.hinge_far.eval(p)) {
-    double body = p.T;
-    if (b.bevel) body = std::min(body, L - t);
-    th = std::max(th, body);
-  }
-  return th;
+  return slab_depth(b, p, t);
 }
 
 double analytic_volume(const Program& prog, const PrintParams& p) {
   double vol = 0;
   for (const PatchSolid& s : prog.patches) {
-    const Slab& b = s.slab;
+    const auto pb = planar_body(s.body);
+    if (!pb) throw Error("analytic volume: " + s.module + " is not a slab minus rectangle cuts");
+    const Slab& b = pb->slab;
     const double ylo = std::min(b.y_concave, b.y_far), yhi = std::max(b.y_concave, b.y_far);
     const double dir = b.y_far >= b.y_concave ? 1.0 : -1.0, L = yhi - ylo;
     std::vector<double> xs{b.x0, b.x1}, ys{ylo, yhi};
     for (double t : {b.hinge_concave.eval(p), L - b.hinge_far.eval(p), L - p.T, L - p.T_f})
       ys.push_back(b.y_concave + dir * t);
-    for (const Cut& c : s.cuts) {
+    for (const Cut& c : pb->cuts) {
       xs.push_back(c.x0.eval(p)), xs.push_back(c.x1.eval(p));
       ys.push_back(c.y0.eval(p)), ys.push_back(c.y1.eval(p));
     }
@@ -68,7 +90,7 @@ double analytic_volume(const Program& prog, const PrintParams& p) {
     for (size_t i = 0; i + 1 < xs.size(); ++i)
       for (size_t j = 0; j + 1 < ys.size(); ++j)
         vol += (xs[i + 1] - xs[i]) * (ys[j + 1] - ys[j]) *
-               analytic_thickness(s, p, (xs[i] + xs[i + 1]) / 2, (ys[j] + ys[j + 1]) / 2);
+               analytic_thickness(*pb, p, (xs[i] + xs[i + 1]) / 2, (ys[j] + ys[j + 1]) / 2);
   }
   return vol;
 }

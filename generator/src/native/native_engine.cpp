@@ -373,8 +373,9 @@ size_t NativeEngine::forget_unused() {
 }
 
 namespace {
-// Exact pose: flat <-> 90°. All arithmetic on exact numbers, so to_flat(to_folded(p)) == p and
-// the same 90° point reached through two patches lands on the same flat point.
+// Exact pose: flat <-> 90°, Kinematics::pose(ref, 180) and its inverse (the reference; a unit
+// test holds them equal). All arithmetic on exact numbers, so to_flat(to_folded(p)) == p and the
+// same 90° point reached through two patches lands on the same flat point.
 EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_folded) {
   using FT = EK::FT;
   const FT ox(o.x), oy(o.y), oz(o.z);
@@ -390,8 +391,8 @@ EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_f
 }
 }  // namespace
 
-// The 2D outline of an outline cut: projection of its solids, offset by g (miter, as OpenSCAD's
-// offset(delta)), with its fill polygons, within the band.
+// The 2D outline of an outline cut: projection of its solids, offset by g (mitre, as OpenSCAD's
+// offset(delta) in scad_lib's p90_outline_cut, the reference), with its fill polygons, within the band.
 ClipperLib::Paths NativeEngine::State::outline_rings(Request& rq, const csg::Node& n) {
   const PrintParams& p = params;
   ClipperLib::Clipper proj;

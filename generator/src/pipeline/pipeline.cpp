@@ -73,7 +73,7 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   set_print_values(d.print, overrides);
   check_print_params(d.print, overrides.empty() ? design_path + ": print." : "");
   Kinematics k(d);
-  Prepared p{d, k, std::nullopt, {}, check_constraints(d, k), {}, 0, nullptr};
+  Prepared p{d, k, std::nullopt, {}, check_constraints(d, k), {}, {}, 0, nullptr};
   if (d.target) {
     const std::string key = targets ? target_key(d) : "";
     if (!key.empty() && key == targets->key) {
@@ -111,8 +111,10 @@ void build(Prepared& p, Progress* progress, std::shared_ptr<NativeEngine> reuse)
   p.engine = reuse && reuse->serves(p.design.print, target) ? std::move(reuse)
                                                             : std::make_shared<NativeEngine>(p.design.print, target);
   try {
-    p.program = build_program(p.design, p.kin, target, p.engine.get(),
-                              [&](const std::string& what) { pr.status("native: " + what); });
+    Built b = build_program(p.design, p.kin, target, p.engine.get(),
+                            [&](const std::string& what) { pr.status("native: " + what); });
+    p.program = std::move(b.program);
+    p.notes = std::move(b.notes);
   } catch (const Error& e) {
     pr.finish();
     throw Error(p.design.source_path + ": building the pop-up: " + e.what() +
@@ -300,7 +302,8 @@ const std::vector<ProductStep>& print_product_steps() {
        }},
       {[](const RenderOptions&) { return true; },  // the report's figures
        [](PrintProducts& x) {
-         ReportInputs in{x.p.design, x.p.kin, x.p.program, x.p.target ? &*x.p.target : nullptr, &x.p.target_info, {}};
+         ReportInputs in{x.p.design,       x.p.kin, x.p.program, x.p.notes, x.p.target ? &*x.p.target : nullptr,
+                         &x.p.target_info, {}};
          if (x.p.target) in.bodies90 = posed_bodies(x.p, 90);
          x.rep = make_report(in, x.mesh, x.r.engine, fs::path(x.o.stl_path).filename().string());
        }},

@@ -12,11 +12,11 @@ namespace popup90 {
 
 namespace {
 
-const char* shape_name(csg::PatchSolid::Shape s) {
+const char* shape_name(PatchNotes::Shape s) {
   switch (s) {
-    case csg::PatchSolid::Shape::trimmed:
+    case PatchNotes::Shape::trimmed:
       return "trimmed";
-    case csg::PatchSolid::Shape::fallback:
+    case PatchNotes::Shape::fallback:
       return "fallback";
     default:
       return "rectangle";
@@ -61,17 +61,18 @@ FabricationReport make_report(const ReportInputs& in, const Mesh& print, const s
   r.print_volume = mr.volume;
   r.print_height = mr.bbox.max.z - mr.bbox.min.z;
   r.overhang_area = overhang_area(print);
-  r.notes = in.program.notes;
+  r.notes = in.notes.decisions;
   for (const auto& s : in.program.patches) {
     PatchReport pr;
     pr.name = patch_name(s.ref);
     pr.component = s.ref.component;
     pr.kind = to_string(s.ref.kind);
-    pr.shape = shape_name(s.shape);
-    pr.why = s.why;
-    pr.relief_volume = s.relief_volume;
-    if (s.shape == csg::PatchSolid::Shape::trimmed) {
-      pr.hinge_concave = s.hinge_concave, pr.hinge_convex = s.hinge_convex;
+    const PatchNotes& n = in.notes.of(s.ref);
+    pr.shape = shape_name(n.shape);
+    pr.why = n.why;
+    pr.relief_volume = n.relief_volume;
+    if (n.shape == PatchNotes::Shape::trimmed) {
+      pr.hinge_concave = n.hinge_concave, pr.hinge_convex = n.hinge_convex;
     } else {
       for (const auto& h : hinge_pieces(in.kin, d.print, s.ref.component, s.ref.kind)) pr.hinge_concave += h.x1 - h.x0;
       const ComponentGeometry& cg = in.kin.component(s.ref.component);

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,7 +57,8 @@ struct Box {
   Expr x0, x1, y0, y1, z0, z1;
 };
 
-// A node of the CSG tree. Lengths are expressions; `comment` is written beside it in the .scad.
+// A node of the CSG tree. Lengths are expressions; `comment` says what the node is, for people
+// (an emitter may write it beside the node; no cache or engine reads it).
 struct Node;
 using NodeP = std::shared_ptr<const Node>;
 struct Node {
@@ -111,19 +113,11 @@ struct Module {
 // One patch: its body in the flat frame, placed at θ by the rigid pose of its PatchRef.
 struct PatchSolid {
   PatchRef ref;
-  std::string module;     // "patch_3_vertical", "base_wall"
-  std::string doc;        // what it is, for the generated comment
-  Vec3 pivot;             // concave fold origin at 90° (pose centre)
-  Slab slab;              // its rectangle slab (flat frame)
-  std::vector<Cut> cuts;  // planar cut-outs and gaps (flat frame)
-  NodeP body;             // the whole patch solid (flat frame)
-  bool planar = true;     // body == slab − cuts (the analytic volume applies)
-  // What the target made of it (for the report): rectangle without a target, trimmed, or a
-  // rectangle it fell back to (and why); its relief; the hinge left at its folds (mm of x).
-  enum class Shape { rectangle, trimmed, fallback } shape = Shape::rectangle;
-  std::string why;
-  double relief_volume = 0;  // mm³ at the design's parameters
-  double hinge_concave = 0, hinge_convex = 0;
+  std::string module;  // "patch_3_vertical", "base_wall"
+  std::string doc;     // what it is, for the generated comment
+  Vec3 pivot;          // concave fold origin at 90° (pose centre)
+  Slab slab;           // its rectangle slab (flat frame)
+  NodeP body;          // the whole patch solid (flat frame)
 };
 
 struct Program {
@@ -133,22 +127,30 @@ struct Program {
   std::string target_file;      // "" for planar designs; else the cleaned target beside the .scad
   std::vector<Module> modules;  // helpers the patches call, in dependency order
   std::vector<PatchSolid> patches;
-  std::vector<std::string> notes;  // decisions the generator took (fallbacks, islands), for the report
-  struct Stats {
-    int patches = 0, trimmed = 0, fallbacks = 0, islands = 0;
-    double relief_volume = 0;  // mm³, at the design's print parameters
-  } stats;
 };
 
 constexpr double kLip = 0.01;  // overlap of hinge webs into their neighbours (mm)
 
-// Profile polygon of a slab in its (s, t) frame (s from the concave end, t depth below the top).
+// The reference definition of a slab: its profile polygon in its (s, t) frame (s from the concave
+// end, t depth below the top). The native engine extrudes it; scad_lib's p90_slab builds the same
+// polygon; slab_depth and the analytic oracle read it.
 std::vector<std::array<double, 2>> slab_profile(const Slab& s, const PrintParams& p);
+// The depth of the profile at s (0 outside it): the slab's thickness there.
+double slab_depth(const Slab& s, const PrintParams& p, double at);
 
-// Volume of the flat solid, integrated exactly from the tree (slab profiles over the patch
-// rectangles minus the union of cuts); independent of any mesh boolean.
+// A body made of a slab and rectangle cuts only (slab − cuts), as planar patches are.
+struct PlanarBody {
+  Slab slab;
+  std::vector<Cut> cuts;
+};
+// The slab and cuts of such a body, read from its tree; nullopt for any other body.
+std::optional<PlanarBody> planar_body(const NodeP& body);
+
+// Analytic oracle (tests): the volume of a program whose bodies are all planar, integrated exactly
+// from their slab profiles over the patch rectangles minus the union of cuts; independent of any
+// mesh boolean. Throws naming a patch that is not planar.
 double analytic_volume(const Program& prog, const PrintParams& p);
-// Thickness of the slab material of a patch at flat position (x, y), 0 outside or in a cut.
-double analytic_thickness(const PatchSolid& s, const PrintParams& p, double x, double y);
+// Thickness of the material of a planar body at flat position (x, y), 0 outside or in a cut.
+double analytic_thickness(const PlanarBody& b, const PrintParams& p, double x, double y);
 
 }  // namespace popup90::csg

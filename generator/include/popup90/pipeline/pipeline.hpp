@@ -7,6 +7,7 @@
 
 #include "popup90/base/process.hpp"
 #include "popup90/base/progress.hpp"
+#include "popup90/build/builder.hpp"
 #include "popup90/csg/csg.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/model/constraints.hpp"
@@ -29,6 +30,7 @@ struct Prepared {
   TargetInfo target_info;
   std::vector<Violation> violations;
   csg::Program program;
+  BuildNotes notes;                      // what the builder decided (fallbacks, islands, reliefs)
   double min_length = 0;                 // shortest patch / free length (T must not exceed it)
   std::shared_ptr<NativeEngine> engine;  // answered the builder's questions; renders natively
 };

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "popup90/build/builder.hpp"
 #include "popup90/csg/csg.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/model/design.hpp"
@@ -62,6 +63,7 @@ struct ReportInputs {
   const Design& design;
   const Kinematics& kin;
   const csg::Program& program;
+  const BuildNotes& notes;
   const Mesh* target = nullptr;
   const TargetInfo* target_info = nullptr;
   std::vector<Mesh> bodies90;
