@@ -26,7 +26,7 @@ namespace {
 struct InitArgs {
   std::string out, target, up = "z", name, base;  // base "U,H,D" for a design without target
   double scale = 1, margin = 5, behind = 0.4;
-  bool force = false, allow_invalid = false;
+  bool force = false, allow_invalid = false, no_repair = false;
 };
 
 struct EditArgs {
@@ -110,9 +110,11 @@ int init(const InitArgs& a) {
     // Stored relative to the design file, so the folder can move.
     std::error_code ec;
     const fs::path rel = fs::relative(fs::absolute(a.target), fs::absolute(a.out).parent_path(), ec);
-    d.target = Target{ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up[0], {0, 0, 0}};
+    d.target = Target{
+        ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up[0], {0, 0, 0}, !a.no_repair};
     TargetInfo info;
     read_target(d, &info);
+    for (const auto& r : info.repairs) std::fprintf(stderr, "%s: repaired: %s\n", a.target.c_str(), r.c_str());
     fit_base_to_target(d, info.bbox, a.margin, a.behind);
     const Vec3 s = info.bbox.max - info.bbox.min;
     placed = "; target " + len(s.x) + " x " + len(s.y) + " x " + len(s.z) + " mm (" + std::to_string(info.triangles) +
@@ -221,6 +223,8 @@ void add_edit_commands(CLI::App& app, Command& chosen) {
   ini->add_option("--base", ia->base, "without a target: base size U,H,D in mm");
   ini->add_option("--name", ia->name, "design name (default: from the output file)");
   ini->add_flag("--force", ia->force, "overwrite an existing design file");
+  ini->add_flag("--no-repair", ia->no_repair,
+                "refuse an open or self-intersecting mesh instead of repairing it (stored in the design)");
   ini->add_flag("--allow-invalid", ia->allow_invalid,
                 "write it even when the base breaks a constraint (e.g. larger than the bed)");
   on_run(ini, chosen, [ia] { return init(*ia); });

@@ -2,6 +2,10 @@
 // native engine, and openscad renders the same solid from the generated .scad.
 #include <doctest/doctest.h>
 
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
 #include "checks.hpp"
 
 using namespace popup90;
@@ -101,4 +105,73 @@ TEST_CASE("the generated .scad keeps the CSG readable: target(), named trimming 
   // Lengths that depend on the parameters are expressions: no patch call bakes T, T_f or g_f.
   CHECK(scad.find("z=[-0.2") == std::string::npos);
   CHECK(scad.find("hinge=[0.5") == std::string::npos);
+}
+
+// SPEC §7: dirty meshes from Debian's libcgal-demo, as a maker brings them, go through init, one
+// default component and a native render to one closed manifold print, each by the repair it
+// needs: exact autorefinement (bull), the alpha wrap (cow: autorefinement does not keep its
+// extent), filled holes (head). The repaired target beside the .scad is measured here again.
+TEST_CASE("targets: dirty meshes are repaired (autorefined, wrapped, holes filled) into a print") {
+  const fs::path work = fs::absolute("repair");
+  fs::remove_all(work);
+  fs::create_directories(work);
+  const Cmd tar = run("tar -xzf /usr/share/doc/libcgal-dev/data.tar.gz -C " + work.string() +
+                      " --strip-components=2 data/meshes/bull.off data/meshes/cow.off data/meshes/head.off");
+  REQUIRE_MESSAGE(tar.rc == 0, "libcgal-demo's data.tar.gz is missing: scripts/setup.sh installs libcgal-demo\n"
+                                   << tar.out);
+  struct Case {
+    std::string mesh, scale, repair;  // scale: to about 90 mm
+  };
+  for (const Case& c : {Case{"bull", "90", "autorefined"}, Case{"cow", "90", "wrapped"}, Case{"head", "5", "filled"}}) {
+    CAPTURE(c.mesh);
+    const std::string d = (work / (c.mesh + ".popup.json")).string(), mesh = (work / (c.mesh + ".off")).string();
+    const Cmd refused =
+        run(std::string(POPUP90_BIN) + " init -o " + d + " --target " + mesh + " --scale " + c.scale + " --no-repair");
+    CHECK(refused.rc == 2);
+    CHECK(!fs::exists(d));
+    const Cmd init = run(std::string(POPUP90_BIN) + " init -o " + d + " --target " + mesh + " --scale " + c.scale);
+    INFO(init.out);
+    REQUIRE(init.rc == 0);
+    CHECK(init.out.find("repaired: ") != std::string::npos);
+    CHECK(init.out.find(c.repair) != std::string::npos);
+    REQUIRE(run(std::string(POPUP90_BIN) + " add " + d + " --on base").rc == 0);
+    const std::string stl = (work / ("out_" + c.mesh) / (c.mesh + ".stl")).string();
+    const Cmd r = run(std::string(POPUP90_BIN) + " render " + d + " --engine native -o " + stl);
+    INFO(r.out);
+    REQUIRE(r.rc == 0);
+    const MeshReport m = analyze(read_stl(stl));
+    CHECK(m.closed_manifold());
+    CHECK(m.components == 1);
+    // The report says which repair ran and how far it moved the surface.
+    const auto rep =
+        nlohmann::json::parse(read_text_file((work / ("out_" + c.mesh) / (c.mesh + ".report.json")).string()));
+    const std::string how = rep["target_repair"]["repair"];
+    CHECK(how.find(c.repair) != std::string::npos);
+    const double moved = rep["target_repair"]["surface_moved_mm"];
+    CHECK(moved <= 2.0);
+    if (c.repair == "wrapped") CHECK(moved >= 0.2 - 1e-3);  // at least its offset
+    // The repaired target written beside the .scad: closed and manifold, its extent that of the
+    // original file's vertices, scaled and placed as the design says, within the bound (2 mm).
+    const MeshReport t = analyze(read_stl((work / ("out_" + c.mesh) / (c.mesh + ".target.stl")).string()));
+    CHECK(t.closed_manifold());
+    CHECK(t.volume > 0);
+    const Prepared prep = prepare(d, {}, nullptr, Upto::checks);
+    CHECK(prep.target_info.repair == how);
+    std::istringstream off(read_text_file(mesh));
+    std::string magic;
+    size_t nv = 0, nf = 0, ne = 0;
+    off >> magic >> nv >> nf >> ne;
+    const Target& tg = *prep.design.target;
+    Box3 original{Vec3(1e30), Vec3(-1e30)};
+    for (size_t i = 0; i < nv; ++i) {
+      Vec3 v;
+      off >> v.x >> v.y >> v.z;
+      v = v * tg.scale + Vec3(tg.translate[0], tg.translate[1], tg.translate[2]);
+      original.min = glm::min(original.min, v), original.max = glm::max(original.max, v);
+    }
+    for (int a = 0; a < 3; ++a) {
+      CHECK(std::abs(t.bbox.min[a] - original.min[a]) < 2.0);
+      CHECK(std::abs(t.bbox.max[a] - original.max[a]) < 2.0);
+    }
+  }
 }

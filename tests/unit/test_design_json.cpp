@@ -49,6 +49,18 @@ TEST_SUITE("design") {
     CHECK(!d.target);
   }
 
+  TEST_CASE("target.repair: true unless the design says false, and written only then") {
+    const std::string base = R"({"format": "popup90/1", "base": {"width": 80, "height": 50, "depth": 40},
+      "components": [], "target": {"file": "t.stl")";
+    const Design on = parse_design(base + "}}", "on.popup.json");
+    CHECK(on.target->repair);
+    CHECK(design_to_json(on).find("repair") == std::string::npos);
+    const Design off = parse_design(base + R"(, "repair": false}})", "off.popup.json");
+    CHECK_FALSE(off.target->repair);
+    CHECK(design_to_json(off).find("\"repair\": false") != std::string::npos);
+    CHECK_FALSE(parse_design(design_to_json(off), "again.popup.json").target->repair);
+  }
+
   TEST_CASE("errors name the file and the JSON path") {
     CHECK(error_of(with("\"depth\": 10", "\"depth\": -1")) == "d.popup.json: components[0].depth: must be > 0, got -1");
     CHECK(error_of(with("\"depth\": 10", "\"depth\": \"10\"")) ==

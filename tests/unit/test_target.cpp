@@ -76,7 +76,17 @@ TEST_SUITE("target") {
     write("t.xyz", "1 2 3");
     CHECK(error_of(with_target("t.xyz")).find("unsupported format \".xyz\"") != std::string::npos);
     write("open.off", tetra(true));
-    CHECK(error_of(with_target("open.off")).find("not closed: 3 boundary edges") != std::string::npos);
+    auto no_repair = [](Design d) {
+      d.target->repair = false;
+      return d;
+    };
+    CHECK(error_of(no_repair(with_target("open.off"))).find("not closed: 3 boundary edges") != std::string::npos);
+    {  // Repaired: the missing face filled, the tetrahedron's volume (10³/6) back.
+      TargetInfo info;
+      load_target(with_target("open.off"), &info);
+      CHECK(info.repair.find("filled 1 hole") == 0);
+      CHECK(info.volume == doctest::Approx(1000.0 / 6));
+    }
     // Two interpenetrating tetrahedra in one file.
     std::string two = "OFF\n8 8 0\n";
     for (double dx : {0.0, 3.0})
@@ -87,7 +97,18 @@ TEST_SUITE("target") {
       for (auto f : {std::array<int, 3>{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})
         two += "3 " + std::to_string(f[0] + o) + " " + std::to_string(f[1] + o) + " " + std::to_string(f[2] + o) + "\n";
     write("crossing.off", two);
-    CHECK(error_of(with_target("crossing.off")).find("intersects itself") != std::string::npos);
+    CHECK(error_of(no_repair(with_target("crossing.off"))).find("intersects itself") != std::string::npos);
+    {  // Repaired exactly: their union, more than one tetrahedron, less than two (they overlap).
+      TargetInfo info;
+      const Mesh m = load_target(with_target("crossing.off"), &info);
+      CHECK(info.repair == "autorefined (exact)");
+      CHECK(info.repair_distance < 1e-9);
+      const MeshReport r = analyze(m);
+      CHECK(r.closed_manifold());
+      CHECK(r.components == 1);
+      CHECK(r.volume > 1000.0 / 6 + 1);
+      CHECK(r.volume < 2000.0 / 6 - 1);
+    }
     write("garbage.stl", "solid x\nfacet normal 0 0 0\n outer loop\n vertex 1 2\nendsolid\n");
     CHECK(!error_of(with_target("garbage.stl")).empty());
   }

@@ -76,6 +76,10 @@ class Reader {
       fail("must be an integer >= " + std::to_string(min) + ", got " + describe_json(j_));
     return static_cast<long>(v);
   }
+  bool boolean() const {
+    if (!j_.is_boolean()) fail("expected true or false, got " + describe_json(j_));
+    return j_.get<bool>();
+  }
   std::string string() const {
     if (!j_.is_string()) fail("expected a string, got " + describe_json(j_));
     return j_.get<std::string>();
@@ -141,7 +145,7 @@ Design parse_design(const std::string& text, const std::string& file) {
 
   if (root.has("target")) {
     const Reader t = root.at("target");
-    t.expect_object({"file", "scale", "up", "translate"}, {"file"});
+    t.expect_object({"file", "scale", "up", "translate", "repair"}, {"file"});
     Target tg;
     tg.file = t.at("file").string();
     if (tg.file.empty()) t.at("file").fail("must not be empty");
@@ -152,6 +156,7 @@ Design parse_design(const std::string& text, const std::string& file) {
       tg.up = up[0];
     }
     if (t.has("translate")) tg.translate = t.at("translate").vec3(false);
+    if (t.has("repair")) tg.repair = t.at("repair").boolean();
     d.target = tg;
   }
 
@@ -256,7 +261,7 @@ std::string design_to_json(const Design& d) {
   if (d.target) {
     const Target& t = *d.target;
     o << "  \"target\": {\"file\": " << json(t.file).dump() << ", \"scale\": " << num(t.scale) << ", \"up\": \"" << t.up
-      << "\", \"translate\": " << vec(t.translate) << "},\n";
+      << "\", \"translate\": " << vec(t.translate) << (t.repair ? "" : ", \"repair\": false") << "},\n";
   }
   const PrintParams& p = d.print;
   o << "  \"print\": {\"T\": " << num(p.T) << ", \"T_f\": " << num(p.T_f) << ", \"g\": " << num(p.g)

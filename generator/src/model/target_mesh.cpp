@@ -1,18 +1,32 @@
-// CGAL translation unit #1 (inexact kernel): mesh files in (STL and OFF by popup90's own readers),
-// checks, safe repairs.
+// CGAL translation unit #1 (inexact kernel; the exact one for autorefinement only): mesh files in
+// (STL and OFF by popup90's own readers), checks, repairs (SPEC §7).
 #include "popup90/model/target_mesh.hpp"
 
+#include <poll.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cctype>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
 
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -22,7 +36,9 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/alpha_wrap_3.h>
 
 #include "popup90/base/error.hpp"
 #include "popup90/base/files.hpp"
@@ -37,6 +53,219 @@ namespace fs = std::filesystem;
 }  // namespace
 
 namespace {
+
+size_t border_edges(const SM& sm) {
+  size_t n = 0;
+  for (auto h : sm.halfedges()) n += sm.is_border(h);
+  return n;
+}
+
+size_t crossing_pairs(const SM& sm) {
+  std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
+  PMP::self_intersections(sm.faces(), sm, std::back_inserter(pairs));
+  return pairs.size();
+}
+
+bool sound(const SM& sm) { return sm.number_of_faces() > 0 && CGAL::is_closed(sm) && crossing_pairs(sm) == 0; }
+
+// Holes filled (triangulated and refined); the mesh as it was when one cannot be filled.
+size_t fill_holes(SM& sm) {
+  std::vector<SM::Halfedge_index> cycles;
+  PMP::extract_boundary_cycles(sm, std::back_inserter(cycles));
+  SM filled = sm;
+  size_t n = 0;
+  for (auto h : cycles) {
+    std::vector<SM::Face_index> faces;
+    std::vector<SM::Vertex_index> vertices;
+    PMP::triangulate_and_refine_hole(filled, h, std::back_inserter(faces), std::back_inserter(vertices));
+    if (faces.empty()) return 0;
+    n++;
+  }
+  sm = std::move(filled);
+  return n;
+}
+
+double diagonal(const SM& m) {
+  const CGAL::Bbox_3 b = PMP::bbox(m);
+  return std::hypot(b.xmax() - b.xmin(), b.ymax() - b.ymin(), b.zmax() - b.zmin());
+}
+
+bool same_extent(const SM& a, const SM& b, double tol) {
+  const CGAL::Bbox_3 p = PMP::bbox(a), q = PMP::bbox(b);
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(p.min(i) - q.min(i)) > tol || std::abs(p.max(i) - q.max(i)) > tol) return false;
+  return true;
+}
+
+// The triangles of a mesh as raw numbers (points, then corner indices), to pass between processes.
+std::vector<double> flat_of(const SM& m) {
+  std::vector<double> out{static_cast<double>(m.number_of_vertices()), static_cast<double>(m.number_of_faces())};
+  std::vector<uint32_t> idx(m.number_of_vertices() + m.number_of_removed_vertices());
+  uint32_t n = 0;
+  for (auto v : m.vertices()) {
+    idx[v.idx()] = n++;
+    out.insert(out.end(), {m.point(v).x(), m.point(v).y(), m.point(v).z()});
+  }
+  for (auto f : m.faces())
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) out.push_back(idx[v.idx()]);
+  return out;
+}
+std::optional<SM> mesh_of_flat(const std::vector<double>& in) {
+  if (in.size() < 2) return {};
+  const auto nv = static_cast<size_t>(in[0]), nf = static_cast<size_t>(in[1]);
+  if (in.size() != 2 + 3 * nv + 3 * nf) return {};
+  SM m;
+  std::vector<SM::Vertex_index> vs;
+  for (size_t i = 0; i < nv; ++i) vs.push_back(m.add_vertex({in[2 + 3 * i], in[3 + 3 * i], in[4 + 3 * i]}));
+  for (size_t f = 0; f < nf; ++f) {
+    const double* c = &in[2 + 3 * nv + 3 * f];
+    if (m.add_face(vs.at(static_cast<size_t>(c[0])), vs.at(static_cast<size_t>(c[1])),
+                   vs.at(static_cast<size_t>(c[2]))) == SM::null_face())
+      return {};
+  }
+  return m;
+}
+
+// Exact autorefinement (CGAL's corefinement of the mesh with itself, inner patches removed), in
+// a child process: CGAL 5.5's autorefinement is experimental and crashes or runs for minutes on
+// some meshes (diplodocus), which must cost a repair attempt, not popup90. True when the result,
+// rounded to double, is closed, crosses itself nowhere and keeps the mesh's extent.
+bool autorefine(SM& sm, double seconds) {
+  int fd[2];
+  if (::pipe(fd) != 0) return false;
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return ::close(fd[0]), ::close(fd[1]), false;
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    ::close(fd[0]);
+    using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+    CGAL::Surface_mesh<EK::Point_3> e;
+    CGAL::copy_face_graph(sm, e);
+    int rc = 1;
+    try {
+      if (PMP::experimental::autorefine_and_remove_self_intersections(e)) {
+        SM back;
+        CGAL::copy_face_graph(e, back);
+        const std::vector<double> out = flat_of(back);
+        const char* p = reinterpret_cast<const char*>(out.data());
+        size_t left = out.size() * sizeof(double);
+        while (left > 0) {
+          const ssize_t w = ::write(fd[1], p, left);
+          if (w <= 0) ::_exit(1);
+          p += w, left -= static_cast<size_t>(w);
+        }
+        rc = 0;
+      }
+    } catch (...) {}
+    ::_exit(rc);
+  }
+  ::close(fd[1]);
+  std::vector<char> got;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  bool timed_out = false;
+  for (char buf[65536];;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd pf{fd[0], POLLIN, 0};
+    if (::poll(&pf, 1, static_cast<int>(left.count())) <= 0) continue;
+    const ssize_t r = ::read(fd[0], buf, sizeof buf);
+    if (r <= 0) break;
+    got.insert(got.end(), buf, buf + r);
+  }
+  ::close(fd[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+  if (timed_out || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || got.size() % sizeof(double)) return false;
+  std::vector<double> flat(got.size() / sizeof(double));
+  std::memcpy(flat.data(), got.data(), got.size());
+  std::optional<SM> back = mesh_of_flat(flat);
+  if (!back || !sound(*back) || !same_extent(*back, sm, 1e-6 * diagonal(sm))) return false;
+  sm = std::move(*back);
+  return true;
+}
+
+// The largest distance from the repaired surface to the original one, sampled at the repaired
+// surface's vertices and face centres (file units).
+double distance_to(const SM& repaired, const SM& original) {
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_face_graph_triangle_primitive<SM>>>;
+  Tree tree(faces(original).first, faces(original).second, original);
+  tree.accelerate_distance_queries();
+  double d2 = 0;
+  for (auto v : repaired.vertices()) d2 = std::max(d2, tree.squared_distance(repaired.point(v)));
+  for (auto f : repaired.faces()) {
+    K::Vector_3 c(0, 0, 0);
+    for (auto v : CGAL::vertices_around_face(repaired.halfedge(f), repaired)) c += repaired.point(v) - CGAL::ORIGIN;
+    d2 = std::max(d2, tree.squared_distance(CGAL::ORIGIN + c / 3.0));
+  }
+  return std::sqrt(d2);
+}
+
+// The median edge length: the mesh's resolution, from which the wrap's alpha is chosen.
+double median_edge(const SM& sm) {
+  std::vector<double> len;
+  for (auto e : sm.edges())
+    len.push_back(std::sqrt(CGAL::squared_distance(sm.point(sm.vertex(e, 0)), sm.point(sm.vertex(e, 1)))));
+  if (len.empty()) return 0;
+  std::nth_element(len.begin(), len.begin() + len.size() / 2, len.end());
+  return len[len.size() / 2];
+}
+
+constexpr double kWrapOffset = 0.2;  // mm (SPEC §7: at most 0.2 mm)
+// mm: a repair that moves the surface further is refused. A patch is T (~2 mm) thick: the pop-up
+// shows no detail finer than that, and a wrap bridges concavities narrower than its alpha.
+constexpr double kMaxRepairMove = 2.0;
+
+constexpr double kAutorefineSeconds = 20;
+
+// An open or self-intersecting mesh made closed and intersection-free (SPEC §7), in the file's
+// units (`scale`: mm per unit): holes filled, else exact autorefinement, else the 3D alpha wrap.
+// Says which and how far it moved the surface; refuses when nothing yields a solid close to it.
+void repair(SM& sm, double scale, TargetInfo& inf, const std::string& where, const std::string& was) {
+  const SM original = sm;
+  std::string how;
+  bool filled = false;
+  if (!CGAL::is_closed(sm)) {
+    if (const size_t holes = fill_holes(sm); holes > 0 && CGAL::is_closed(sm)) {
+      how = "filled " + std::to_string(holes) + " hole" + (holes == 1 ? "" : "s");
+      filled = true;
+      if (crossing_pairs(sm) > 0) {
+        if (autorefine(sm, kAutorefineSeconds))
+          how += ", then autorefined (exact)";
+        else
+          how.clear(), filled = false, sm = original;
+      }
+    }
+  } else if (autorefine(sm, kAutorefineSeconds)) {
+    how = "autorefined (exact)";
+  }
+  if (how.empty()) {
+    // The wrap: alpha from the mesh's resolution (its median edge, within 1 to 2 mm: finer costs
+    // seconds per step, coarser bridges concavities by more than the bound), offset 0.2 mm.
+    const double alpha_mm = std::clamp(median_edge(original) * scale, 1.0, 2.0);
+    SM wrap;
+    CGAL::alpha_wrap_3(original, alpha_mm / scale, kWrapOffset / scale, wrap);
+    if (!sound(wrap)) throw Error(where + ": " + was + ", and wrapping it did not give a closed mesh");
+    // A sheet (or an open shell whose holes could not be filled) wraps to a skin 2 offsets thick.
+    if (PMP::volume(wrap) < 3 * (kWrapOffset / scale) * PMP::area(original))
+      throw Error(where + ": " + was + ", and it encloses no volume to repair (a sheet or an open shell): " +
+                  "the wrap would be a skin " + fmt_len(2 * kWrapOffset) + " mm thick");
+    sm = std::move(wrap);
+    how = "wrapped (3D alpha wrap, alpha " + fmt_len(alpha_mm) + " mm, offset " + fmt_len(kWrapOffset) + " mm)";
+  }
+  // Filled holes are new surface, not moved surface: the distance is measured on the rest.
+  const double moved = filled ? 0.0 : distance_to(sm, original) * scale;
+  if (moved > kMaxRepairMove)
+    throw Error(where + ": " + was + "; the repair (" + how + ") would move the surface by " + fmt_len(moved) +
+                " mm (more than " + fmt_len(kMaxRepairMove) + " mm): repair it with a mesh tool");
+  inf.repair = how;
+  inf.repair_distance = moved;
+  inf.repairs.push_back(was + ": " + how + (filled ? "" : ", surface moved at most " + fmt_len(moved) + " mm"));
+}
 
 // A polygon soup as read from a file: points and faces of 3 or more point indices.
 struct Soup {
@@ -245,17 +474,20 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     PMP::stitch_borders(sm);
     if (CGAL::is_closed(sm)) inf.repairs.push_back("stitched duplicated border edges");
   }
-  size_t boundary = 0;
-  for (auto h : sm.halfedges())
-    if (sm.is_border(h)) boundary++;
-  if (boundary > 0)
-    throw Error(where + ": the mesh is not closed: " + std::to_string(boundary) +
-                " boundary edges (holes must be filled before it can bound a volume)");
-  std::vector<std::pair<SM::Face_index, SM::Face_index>> pairs;
-  PMP::self_intersections(sm.faces(), sm, std::back_inserter(pairs));
-  if (!pairs.empty())
-    throw Error(where + ": the mesh intersects itself: " + std::to_string(pairs.size()) +
-                " pairs of faces cross (repair it, e.g. with a mesh-repair tool, before using it as a target)");
+  // Open or crossing itself: repaired unless the design says not to.
+  if (const size_t boundary = border_edges(sm); boundary > 0) {
+    const std::string was = "the mesh is not closed: " + std::to_string(boundary) + " boundary edges";
+    if (!t.repair)
+      throw Error(where + ": " + was + " (holes must be filled before it can bound a volume; popup90 repairs it " +
+                  "unless told not to: target.repair false, init --no-repair)");
+    repair(sm, t.scale, inf, where, was);
+  } else if (const size_t pairs = crossing_pairs(sm); pairs > 0) {
+    const std::string was = "the mesh intersects itself: " + std::to_string(pairs) + " pairs of faces cross";
+    if (!t.repair)
+      throw Error(where + ": " + was +
+                  " (popup90 repairs it unless told not to: target.repair false, init --no-repair)");
+    repair(sm, t.scale, inf, where, was);
+  }
   // Shells inside other shells (internal cavities, and solids inside them or inside another
   // solid) are removed: a pop-up shows the outside of the model, and nested shells make the
   // booleans fail or run for minutes.

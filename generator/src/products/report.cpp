@@ -83,6 +83,9 @@ FabricationReport make_report(const ReportInputs& in, const Mesh& print, const s
   if (in.target && in.target_info) {
     r.has_target = true;
     r.target_volume = in.target_info->volume;
+    r.target_repairs = in.target_info->repairs;
+    r.target_repair = in.target_info->repair;
+    r.target_repair_distance = in.target_info->repair_distance;
     const Box3 base{{0, -d.base.depth, 0}, {d.base.width, 0, d.base.height}};
     r.target_height = std::clamp(in.target_info->bbox.max.z, 0.0, d.base.height) -
                       std::clamp(in.target_info->bbox.min.z, 0.0, d.base.height);
@@ -120,6 +123,8 @@ std::string to_json(const FabricationReport& r) {
                      {"coverage", r.coverage()},
                      {"ignored_in_base_mm3", r.target_in_base - r.covered},
                      {"target_outside_base_mm3", r.target_outside_base}};
+    j["target_repair"] = {
+        {"repair", r.target_repair}, {"surface_moved_mm", r.target_repair_distance}, {"all", r.target_repairs}};
   }
   for (const auto& p : r.patches)
     j["patches"].push_back({{"name", p.name},
@@ -182,6 +187,11 @@ std::string to_markdown(const FabricationReport& r) {
       << " % of the target inside the base box (" << num(r.covered, 0) << " of " << num(r.target_in_base, 0)
       << " mm³); " << num(r.target_in_base - r.covered, 0) << " mm³ of it is not reproduced, and "
       << num(r.target_outside_base, 0) << " mm³ of the target lies outside the base box (ignored by construction).\n\n";
+    if (!r.target_repairs.empty()) {
+      o << "Target mesh repaired:\n";
+      for (const auto& x : r.target_repairs) o << "- " << x << "\n";
+      o << "\n";
+    }
   }
   o << "Overhang of the flat print (downward faces steeper than 45° off the bed, a support estimate): "
     << num(r.overhang_area, 1) << " mm².\n\n";

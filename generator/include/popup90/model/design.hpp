@@ -26,6 +26,7 @@ struct Target {
   double scale = 1.0;
   char up = 'z';  // 'z' or 'y'
   std::array<double, 3> translate{0, 0, 0};
+  bool repair = true;  // an open or self-intersecting mesh is repaired (false: refused)
 };
 
 // Print parameters (paper §3.2), millimetres.

@@ -12,9 +12,15 @@ namespace popup90 {
 struct TargetInfo {
   std::string path;  // resolved file
   size_t triangles = 0;
-  std::vector<std::string> repairs;  // what was repaired (safe repairs only)
-  Box3 bbox;                         // placed, mm
-  double volume = 0;                 // placed, mm³
+  std::vector<std::string> repairs;  // what was repaired, in order
+  // The repair of an open or self-intersecting mesh ("": none was needed): "filled 2 holes",
+  // "autorefined", "wrapped (alpha 1.5 mm, offset 0.2 mm)"; and the largest distance (mm, placed,
+  // sampled at the repaired surface's vertices and face centres) from the repaired surface to the
+  // original one.
+  std::string repair;
+  double repair_distance = 0;
+  Box3 bbox;          // placed, mm
+  double volume = 0;  // placed, mm³
 };
 
 // Targets above this many triangles are refused: bunny00 (75k) peaks at ~0.2 GiB, and memory

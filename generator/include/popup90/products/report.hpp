@@ -46,7 +46,10 @@ struct FabricationReport {
   // fills, and what lies outside the base box (ignored by construction).
   bool has_target = false;
   double target_volume = 0, target_in_base = 0, covered = 0, target_outside_base = 0;
-  double overhang_area = 0;  // mm², downward faces steeper than 45° off the bed
+  std::vector<std::string> target_repairs;  // what was repaired in the target mesh (model/target_mesh)
+  std::string target_repair;                // the repair of an open or crossing mesh ("": none)
+  double target_repair_distance = 0;        // mm the repair moved the surface (sampled)
+  double overhang_area = 0;                 // mm², downward faces steeper than 45° off the bed
   std::vector<PatchReport> patches;
   std::vector<std::string> notes;
   std::optional<FoldCheck> fold;
