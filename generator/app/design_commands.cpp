@@ -40,8 +40,17 @@ Prepared& kept(Prepared&& p) {
   return *all->back();
 }
 
+// A repaired target is never silent (SPEC §7): which repair ran and how far it moved the surface.
+void tell_repair(const Prepared& p) {
+  if (!p.target_info.repair.empty())
+    std::fprintf(stderr, "popup90: target %s repaired: %s, surface moved at most %s mm\n", p.target_info.path.c_str(),
+                 p.target_info.repair.c_str(), fmt_len(p.target_info.repair_distance).c_str());
+}
+
 Prepared& prepared(const DesignArgs& a) {
-  return kept(prepare(a.design, overrides_of(a.defines, a.profile), nullptr, Upto::checks));
+  Prepared& p = kept(prepare(a.design, overrides_of(a.defines, a.profile), nullptr, Upto::checks));
+  tell_repair(p);
+  return p;
 }
 
 // What verify (or render --verify) found wrong, one line each, on stderr.
@@ -55,6 +64,7 @@ void print_problems(const std::string& design, const Verification& v) {
 
 int check(const DesignArgs& a) {
   const Prepared p = prepare(a.design, overrides_of(a.defines, a.profile), nullptr, Upto::checks);
+  tell_repair(p);
   if (int rc = report_violations(p, false)) return rc;
   const size_t n = p.design.components.size();
   std::printf("%s: %zu component%s, all constraints hold (T %s, g %s, nozzle %s)\n", a.design.c_str(), n,

@@ -137,6 +137,8 @@ bool autorefine(SM& sm, double seconds) {
   const pid_t pid = ::fork();
   if (pid < 0) return ::close(fd[0]), ::close(fd[1]), false;
   if (pid == 0) {
+    // Not popup90's interrupt cleanup (its temporaries are the parent's): dies with the parent.
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) std::signal(sig, SIG_DFL);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     ::close(fd[0]);
     using EK = CGAL::Exact_predicates_exact_constructions_kernel;
