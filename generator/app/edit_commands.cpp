@@ -26,6 +26,8 @@ namespace {
 struct InitArgs {
   std::string out, target, up = "z", name, base;  // base "U,H,D" for a design without target
   double scale = 1, margin = 5, behind = 0.4;
+  std::optional<double> size;  // largest extent in mm (instead of scale)
+  std::vector<double> rotate;  // rx, ry, rz degrees
   bool force = false, allow_invalid = false, no_repair = false;
 };
 
@@ -111,7 +113,12 @@ int init(const InitArgs& a) {
     std::error_code ec;
     const fs::path rel = fs::relative(fs::absolute(a.target), fs::absolute(a.out).parent_path(), ec);
     d.target = Target{
-        ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up[0], {0, 0, 0}, !a.no_repair};
+        ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up, {0, 0, 0}, !a.no_repair};
+    if (!a.rotate.empty()) d.target->rotate = {a.rotate[0], a.rotate[1], a.rotate[2]};
+    if (a.size) {  // scaled so its largest extent (rotated, up) is the size asked
+      const Vec3 e = target_extent(d);
+      d.target->scale = *a.size / std::max({e.x, e.y, e.z});
+    }
     TargetInfo info;
     read_target(d, &info);
     for (const auto& r : info.repairs) std::fprintf(stderr, "%s: repaired: %s\n", a.target.c_str(), r.c_str());
@@ -189,7 +196,7 @@ int import_layout(const ImportArgs& a) {
     // Stored relative to the design file when possible, so the folder can move.
     std::error_code ec;
     const fs::path rel = fs::relative(fs::absolute(a.target), fs::absolute(a.out).parent_path(), ec);
-    d.target = Target{ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up[0], {0, 0, 0}};
+    d.target = Target{ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up, {0, 0, 0}};
   }
   if (!a.name.empty()) {
     d.name = a.name;
@@ -213,8 +220,17 @@ void add_edit_commands(CLI::App& app, Command& chosen) {
   auto* ini = app.add_subcommand("init", "start a design: a base fitted to the target (or --base), no components yet");
   ini->add_option("-o,--output", ia->out, "the new *.popup.json")->required();
   ini->add_option("--target", ia->target, "target mesh (STL, OFF, OBJ, PLY); the base fits its bounding box");
-  ini->add_option("--up", ia->up, "up axis of the target: z or y")->check(CLI::IsMember({"z", "y"}));
-  ini->add_option("--scale", ia->scale, "length factor from the mesh's unit to mm")->check(positive());
+  ini->add_option("--up", ia->up, "the target's axis that points up: x, -x, y, -y, z or -z (default z)")
+      ->check(CLI::IsMember({"x", "-x", "y", "-y", "z", "-z"}));
+  ini->add_option("--rotate", ia->rotate,
+                  "rx,ry,rz: degrees about x, then y, then z (about the mesh's centre), before --up")
+      ->delimiter(',')
+      ->expected(3);
+  auto* scale =
+      ini->add_option("--scale", ia->scale, "length factor from the mesh's unit to mm (default 1)")->check(positive());
+  ini->add_option("--size", ia->size, "scale the target so its largest extent is this many mm")
+      ->check(positive())
+      ->excludes(scale);
   ini->add_option("--margin", ia->margin, "room around the target, mm (default 5)")->check(non_negative());
   ini->add_option("--behind", ia->behind,
                   "share of the target's depth behind the wall, lost to the pop-up (default 0.4; "

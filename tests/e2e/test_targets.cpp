@@ -120,16 +120,16 @@ TEST_CASE("targets: dirty meshes are repaired (autorefined, wrapped, holes fille
   REQUIRE_MESSAGE(tar.rc == 0, "libcgal-demo's data.tar.gz is missing: scripts/setup.sh installs libcgal-demo\n"
                                    << tar.out);
   struct Case {
-    std::string mesh, scale, repair;  // scale: to about 90 mm
+    std::string mesh, repair;
   };
-  for (const Case& c : {Case{"bull", "90", "autorefined"}, Case{"cow", "90", "wrapped"}, Case{"head", "5", "filled"}}) {
+  for (const Case& c : {Case{"bull", "autorefined"}, Case{"cow", "wrapped"}, Case{"head", "filled"}}) {
     CAPTURE(c.mesh);
     const std::string d = (work / (c.mesh + ".popup.json")).string(), mesh = (work / (c.mesh + ".off")).string();
     const Cmd refused =
-        run(std::string(POPUP90_BIN) + " init -o " + d + " --target " + mesh + " --scale " + c.scale + " --no-repair");
+        run(std::string(POPUP90_BIN) + " init -o " + d + " --target " + mesh + " --size 90 --no-repair");
     CHECK(refused.rc == 2);
     CHECK(!fs::exists(d));
-    const Cmd init = run(std::string(POPUP90_BIN) + " init -o " + d + " --target " + mesh + " --scale " + c.scale);
+    const Cmd init = run(std::string(POPUP90_BIN) + " init -o " + d + " --target " + mesh + " --size 90");
     INFO(init.out);
     REQUIRE(init.rc == 0);
     CHECK(init.out.find("repaired: ") != std::string::npos);
@@ -173,5 +173,8 @@ TEST_CASE("targets: dirty meshes are repaired (autorefined, wrapped, holes fille
       CHECK(std::abs(t.bbox.min[a] - original.min[a]) < 2.0);
       CHECK(std::abs(t.bbox.max[a] - original.max[a]) < 2.0);
     }
+    // --size 90: the original's largest extent, placed, is 90 mm.
+    const Vec3 e = original.max - original.min;
+    CHECK(std::max({e.x, e.y, e.z}) == doctest::Approx(90).epsilon(1e-6));
   }
 }

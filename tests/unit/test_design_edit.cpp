@@ -163,7 +163,7 @@ TEST_SUITE("edit") {
 
   TEST_CASE("init: the base fold runs through the target, with the margin around it") {
     Design d = make_design({1, 1, 1}, {});
-    d.target = Target{"m.stl", 1, 'z', {0, 0, 0}};
+    d.target = Target{"m.stl", 1, "z", {0, 0, 0}};
     Box3 box{{-10, -20, 5}, {30, 10, 45}};  // 40 x 30 x 40
     fit_base_to_target(d, box, 5, 0.4);
     CHECK(d.base.width == 50);   // 40 + 2 x 5

@@ -101,7 +101,7 @@ TEST_SUITE("design") {
 
   TEST_CASE("design_to_json round-trips") {
     Design d = parse_design(kGood, "d.popup.json");
-    d.target = Target{"bunny.stl", 10, 'y', {1, 2, 3}};
+    d.target = Target{"bunny.stl", 10, "y", {1, 2, 3}};
     const Design e = parse_design(design_to_json(d), "again.popup.json");
     REQUIRE(e.components.size() == d.components.size());
     for (size_t i = 0; i < e.components.size(); ++i) {
@@ -110,7 +110,7 @@ TEST_SUITE("design") {
       CHECK(e.components[i].depth == d.components[i].depth);
     }
     REQUIRE(e.target);
-    CHECK(e.target->up == 'y');
+    CHECK(e.target->up == "y");
     CHECK(e.target->translate[2] == 3);
     CHECK(e.name == "t");
   }

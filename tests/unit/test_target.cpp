@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -12,7 +13,8 @@ using namespace popup90;
 namespace {
 
 // A design whose target is `file` (written by the test in the working directory).
-Design with_target(const std::string& file, double scale = 1, char up = 'z', std::array<double, 3> tr = {0, 0, 0}) {
+Design with_target(const std::string& file, double scale = 1, const std::string& up = "z",
+                   std::array<double, 3> tr = {0, 0, 0}) {
   Design d = test::make_design({100, 70, 50}, {});
   d.source_path = "t.popup.json";
   d.target = Target{file, scale, up, tr};
@@ -49,7 +51,7 @@ TEST_SUITE("target") {
   TEST_CASE("a closed mesh is read, scaled, turned y-up and moved") {
     write("tetra.off", tetra());
     TargetInfo info;
-    const Mesh m = load_target(with_target("tetra.off", 2, 'y', {1, 2, 3}), &info);
+    const Mesh m = load_target(with_target("tetra.off", 2, "y", {1, 2, 3}), &info);
     CHECK(info.triangles == 4);
     CHECK(info.volume == doctest::Approx(8 * 1000.0 / 6));
     // (x, y, z) -> (x, -z, y) * 2 + (1, 2, 3): the apex (0, 0, 10) goes to y = -20 + 2.
@@ -58,6 +60,36 @@ TEST_SUITE("target") {
     CHECK(info.bbox.max.x == doctest::Approx(21));
     CHECK(info.repairs.empty());
     CHECK(m.vertices.size() == 4);
+  }
+
+  TEST_CASE("placement: signed up axes, and target.rotate about the mesh's centre before them") {
+    write("tetra.off", tetra(false));  // (0,0,0), (10,0,0), (0,10,0), (0,0,10)
+    auto placed = [](const std::string& up, std::array<double, 3> rot = {0, 0, 0}) {
+      Design d = with_target("tetra.off", 1, up);
+      d.target->rotate = rot;
+      return load_target(d);
+    };
+    auto has = [](const Mesh& m, Vec3 p) {
+      return std::any_of(m.vertices.begin(), m.vertices.end(),
+                         [&](const Vec3& v) { return glm::length(v - p) < 1e-5; });
+    };
+    // Each up axis goes to +z by a rotation (no mirror: the volume keeps its sign).
+    for (const char* up : {"x", "-x", "y", "-y", "z", "-z"}) {
+      CAPTURE(up);
+      CHECK(analyze(placed(up)).volume == doctest::Approx(1000.0 / 6));
+    }
+    CHECK(has(placed("x"), {0, 0, 10}));    // (10, 0, 0) up
+    CHECK(has(placed("-x"), {0, 0, -10}));  // (10, 0, 0) down
+    CHECK(has(placed("y"), {0, 0, 10}));    // (0, 10, 0) up
+    CHECK(has(placed("-y"), {0, 0, -10}));  // (0, 10, 0) down
+    CHECK(has(placed("-z"), {0, 0, -10}));  // (0, 0, 10) down
+    // 90° about z around the centre (5, 5, 5): (x, y) -> (10 - y, x).
+    const Mesh r = placed("z", {0, 0, 90});
+    CHECK(has(r, {10, 10, 0}));
+    CHECK(has(r, {10, 0, 10}));
+    CHECK(analyze(r).volume == doctest::Approx(1000.0 / 6));
+    // Rotation first, then up: 90° about x takes (0, 10, 0) to (0, 10, 10); y up then to (0, -10, 10).
+    CHECK(has(placed("y", {90, 0, 0}), {0, -10, 10}));
   }
 
   TEST_CASE("an inside-out mesh is reoriented and the repair reported") {

@@ -9,6 +9,10 @@
 
 namespace popup90 {
 
+bool valid_up_axis(const std::string& up) {
+  return up == "x" || up == "-x" || up == "y" || up == "-y" || up == "z" || up == "-z";
+}
+
 const char* to_string(FoldKind k) {
   switch (k) {
     case FoldKind::base:

@@ -145,18 +145,24 @@ Design parse_design(const std::string& text, const std::string& file) {
 
   if (root.has("target")) {
     const Reader t = root.at("target");
-    t.expect_object({"file", "scale", "up", "translate", "repair"}, {"file"});
+    t.expect_object({"file", "scale", "up", "rotate", "translate", "repair"}, {"file"});
     Target tg;
     tg.file = t.at("file").string();
     if (tg.file.empty()) t.at("file").fail("must not be empty");
     if (t.has("scale")) tg.scale = t.at("scale").length();
     if (t.has("up")) {
       const std::string up = t.at("up").string();
-      if (up != "z" && up != "y") t.at("up").fail("must be \"z\" or \"y\", got " + quote_text(up));
-      tg.up = up[0];
+      if (!valid_up_axis(up))
+        t.at("up").fail("must be one of \"x\", \"-x\", \"y\", \"-y\", \"z\", \"-z\", got " + quote_text(up));
+      tg.up = up;
     }
     if (t.has("translate")) tg.translate = t.at("translate").vec3(false);
     if (t.has("repair")) tg.repair = t.at("repair").boolean();
+    if (t.has("rotate")) {
+      tg.rotate = t.at("rotate").vec3(false);
+      for (size_t i = 0; i < 3; ++i)
+        if (std::abs(tg.rotate[i]) > 360) t.at("rotate").at(i).fail("must be within ±360 degrees");
+    }
     d.target = tg;
   }
 
@@ -261,7 +267,9 @@ std::string design_to_json(const Design& d) {
   if (d.target) {
     const Target& t = *d.target;
     o << "  \"target\": {\"file\": " << json(t.file).dump() << ", \"scale\": " << num(t.scale) << ", \"up\": \"" << t.up
-      << "\", \"translate\": " << vec(t.translate) << (t.repair ? "" : ", \"repair\": false") << "},\n";
+      << "\"";
+    if (t.rotate != std::array<double, 3>{0, 0, 0}) o << ", \"rotate\": " << vec(t.rotate);
+    o << ", \"translate\": " << vec(t.translate) << (t.repair ? "" : ", \"repair\": false") << "},\n";
   }
   const PrintParams& p = d.print;
   o << "  \"print\": {\"T\": " << num(p.T) << ", \"T_f\": " << num(p.T_f) << ", \"g\": " << num(p.g)

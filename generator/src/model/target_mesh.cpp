@@ -395,6 +395,27 @@ bool mesh_of(Soup& s, SM& sm) {
 
 }  // namespace
 
+glm::dmat3 target_rotation(const Target& t) {
+  auto about = [](int axis, double deg) {
+    const double a = deg * M_PI / 180, c = std::cos(a), s = std::sin(a);
+    glm::dmat3 r(1.0);  // column-major: r[col][row]
+    const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+    r[i][i] = c, r[j][i] = -s, r[i][j] = s, r[j][j] = c;
+    return r;
+  };
+  return about(2, t.rotate[2]) * about(1, t.rotate[1]) * about(0, t.rotate[0]);
+}
+
+Vec3 up_to_z(const std::string& up, const Vec3& p) {
+  // Rotations (no mirror) taking the named axis to +z; y up is the prototype's frame.
+  if (up == "y") return {p.x, -p.z, p.y};
+  if (up == "-y") return {p.x, p.z, -p.y};
+  if (up == "x") return {-p.z, p.y, p.x};
+  if (up == "-x") return {p.z, p.y, -p.x};
+  if (up == "-z") return {p.x, -p.y, -p.z};
+  return p;
+}
+
 std::string target_path(const Design& d) {
   if (!d.target) throw Error("internal: target_path on a design without target");
   fs::path p(d.target->file);
@@ -403,9 +424,9 @@ std::string target_path(const Design& d) {
   return p.lexically_normal().string();
 }
 
-Mesh read_target(const Design& d, TargetInfo* info) {
+// The mesh of the design's target file as read (no repair, no placement); `inf` gets its path.
+SM read_mesh(const Design& d, TargetInfo& inf) {
   const std::string path = target_path(d);
-  const Target& t = *d.target;
   const fs::path p(path);
   const std::string where = d.source_path + ": target.file: " + path;
   std::error_code ec;
@@ -416,8 +437,6 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     throw Error(where + ": unsupported format " + quote_text(ext) + " (STL, OFF, OBJ or PLY)");
   if (fs::file_size(p, ec) == 0) throw Error(where + ": the file is empty");
 
-  TargetInfo local;
-  TargetInfo& inf = info ? *info : local;
   inf = TargetInfo{};
   inf.path = path;
   // STL and OFF go through popup90's own readers: they say what is wrong with a broken file
@@ -468,6 +487,15 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z()))
       throw Error(where + ": the mesh has a non-finite vertex coordinate");
   }
+  return sm;
+}
+
+Mesh read_target(const Design& d, TargetInfo* info) {
+  TargetInfo local;
+  TargetInfo& inf = info ? *info : local;
+  SM sm = read_mesh(d, inf);
+  const Target& t = *d.target;
+  const std::string where = d.source_path + ": target.file: " + inf.path;
   if (!CGAL::is_triangle_mesh(sm)) {
     PMP::triangulate_faces(sm);
     inf.repairs.push_back("triangulated polygonal faces");
@@ -522,14 +550,19 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     inf.repairs.push_back("reversed the face orientation (it was inside out)");
   }
 
-  // Place: scale, up axis (y up: (x, y, z) -> (x, -z, y), as the prototype's frame), translate.
+  // Place (SPEC §7): rotate about the bounding-box centre, x then y then z; the up axis to +z;
+  // scale; translate.
+  const CGAL::Bbox_3 bb = PMP::bbox(sm);
+  const Vec3 centre((bb.xmin() + bb.xmax()) / 2, (bb.ymin() + bb.ymax()) / 2, (bb.zmin() + bb.zmax()) / 2);
+  const glm::dmat3 turn = target_rotation(t);
+  const bool turned = t.rotate != std::array<double, 3>{0, 0, 0};
   Mesh m;
   std::vector<uint32_t> idx(sm.number_of_vertices() + sm.number_of_removed_vertices(), 0);
   for (auto v : sm.vertices()) {
     const auto& q = sm.point(v);
-    Vec3 r(q.x() * t.scale, q.y() * t.scale, q.z() * t.scale);
-    if (t.up == 'y') r = Vec3(r.x, -r.z, r.y);
-    r += Vec3(t.translate[0], t.translate[1], t.translate[2]);
+    Vec3 r(q.x(), q.y(), q.z());
+    if (turned) r = turn * (r - centre) + centre;
+    r = up_to_z(t.up, r) * t.scale + Vec3(t.translate[0], t.translate[1], t.translate[2]);
     // As written to NAME.target.stl: every engine sees the same target.
     volatile float fx = static_cast<float>(r.x), fy = static_cast<float>(r.y), fz = static_cast<float>(r.z);
     r = Vec3(fx, fy, fz);
@@ -548,6 +581,22 @@ Mesh read_target(const Design& d, TargetInfo* info) {
   inf.volume = r.volume;
   if (!(r.volume > 0)) throw Error(where + ": the mesh encloses no volume");
   return m;
+}
+
+Vec3 target_extent(const Design& d) {
+  TargetInfo inf;
+  const SM sm = read_mesh(d, inf);
+  const Target& t = *d.target;
+  const CGAL::Bbox_3 bb = PMP::bbox(sm);
+  const Vec3 centre((bb.xmin() + bb.xmax()) / 2, (bb.ymin() + bb.ymax()) / 2, (bb.zmin() + bb.zmax()) / 2);
+  const glm::dmat3 turn = target_rotation(t);
+  Vec3 lo(1e300), hi(-1e300);
+  for (auto v : sm.vertices()) {
+    const auto& q = sm.point(v);
+    const Vec3 r = up_to_z(t.up, turn * (Vec3(q.x(), q.y(), q.z()) - centre) + centre);
+    lo = glm::min(lo, r), hi = glm::max(hi, r);
+  }
+  return hi - lo;
 }
 
 Mesh load_target(const Design& d, TargetInfo* info) {

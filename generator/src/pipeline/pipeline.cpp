@@ -59,10 +59,10 @@ std::string target_key(const Design& d) {
   if (::stat(path.c_str(), &st) != 0) return "";  // read_target says what is wrong
   char k[512];
   const Target& t = *d.target;
-  std::snprintf(k, sizeof k, "%lld %lld.%09ld %.17g %c %.17g %.17g %.17g %.17g %.17g %.17g",
+  std::snprintf(k, sizeof k, "%lld %lld.%09ld %.17g %s %.17g %.17g %.17g %.17g %.17g %.17g %d %.17g %.17g %.17g",
                 static_cast<long long>(st.st_size), static_cast<long long>(st.st_mtim.tv_sec), st.st_mtim.tv_nsec,
-                t.scale, t.up, t.translate[0], t.translate[1], t.translate[2], d.base.width, d.base.height,
-                d.base.depth);
+                t.scale, t.up.c_str(), t.translate[0], t.translate[1], t.translate[2], d.base.width, d.base.height,
+                d.base.depth, t.repair ? 1 : 0, t.rotate[0], t.rotate[1], t.rotate[2]);
   return path + "\n" + k;
 }
 }  // namespace

@@ -24,10 +24,13 @@ struct Base {
 struct Target {
   std::string file;  // as written in the design (relative to the design file)
   double scale = 1.0;
-  char up = 'z';  // 'z' or 'y'
+  std::string up = "z";  // the mesh's axis that points up: "x", "-x", "y", "-y", "z" or "-z"
   std::array<double, 3> translate{0, 0, 0};
-  bool repair = true;  // an open or self-intersecting mesh is repaired (false: refused)
+  bool repair = true;                     // an open or self-intersecting mesh is repaired (false: refused)
+  std::array<double, 3> rotate{0, 0, 0};  // degrees about x, then y, then z, about the mesh's bbox centre
 };
+// Whether `up` names a signed axis a target may point up.
+bool valid_up_axis(const std::string& up);
 
 // Print parameters (paper §3.2), millimetres.
 struct PrintParams {

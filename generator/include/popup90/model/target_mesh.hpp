@@ -33,6 +33,13 @@ constexpr size_t kMaxTargetTriangles = 300000;
 Mesh load_target(const Design& d, TargetInfo* info = nullptr);
 // The same without requiring the target to meet the base box (popup90 init fits a base to it).
 Mesh read_target(const Design& d, TargetInfo* info = nullptr);
+// The extent (mm at scale 1) of the design's target file, rotated and up as the design says: what
+// `init --size` scales to the size asked.
+Vec3 target_extent(const Design& d);
+// The placement's rotations: target.rotate (x, then y, then z, degrees), and the one taking the
+// signed `up` axis to +z.
+glm::dmat3 target_rotation(const Target& t);
+Vec3 up_to_z(const std::string& up, const Vec3& p);
 // The file the design's target names, resolved beside the design file itself (through links).
 std::string target_path(const Design& d);
 
