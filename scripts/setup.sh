@@ -6,7 +6,7 @@ pkgs=(
   build-essential cmake ninja-build pkg-config git
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
   libglm-dev doctest-dev nlohmann-json3-dev libcli11-dev libfmt-dev libkainjow-mustache-dev
-  libpolyclipping-dev libzip-dev libcgal-demo
+  libpolyclipping-dev libzip-dev libtinyxml2-dev libcgal-demo
   openscad xvfb xauth prusa-slicer fonts-liberation2 clang-format
 )
 # fonts-liberation2: the font of the calibration plate's labels (OpenSCAD text()).

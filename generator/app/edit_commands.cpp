@@ -219,7 +219,7 @@ void add_edit_commands(CLI::App& app, Command& chosen) {
   const auto ia = std::make_shared<InitArgs>();
   auto* ini = app.add_subcommand("init", "start a design: a base fitted to the target (or --base), no components yet");
   ini->add_option("-o,--output", ia->out, "the new *.popup.json")->required();
-  ini->add_option("--target", ia->target, "target mesh (STL, OFF, OBJ, PLY); the base fits its bounding box");
+  ini->add_option("--target", ia->target, "target mesh (STL, OFF, OBJ, PLY, 3MF); the base fits its bounding box");
   ini->add_option("--up", ia->up, "the target's axis that points up: x, -x, y, -y, z or -z (default z)")
       ->check(CLI::IsMember({"x", "-x", "y", "-y", "z", "-z"}));
   ini->add_option("--rotate", ia->rotate,

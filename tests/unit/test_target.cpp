@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <zip.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -90,6 +92,67 @@ TEST_SUITE("target") {
     CHECK(analyze(r).volume == doctest::Approx(1000.0 / 6));
     // Rotation first, then up: 90° about x takes (0, 10, 0) to (0, 10, 10); y up then to (0, -10, 10).
     CHECK(has(placed("y", {90, 0, 0}), {0, -10, 10}));
+  }
+
+  // 3MF as PrusaSlicer and Printables write it: a zip with a root relationship naming the model
+  // part; objects with a mesh or components, build items with transforms, a unit.
+  TEST_CASE("3MF targets: every build item, components and transforms, the model's unit") {
+    auto write_3mf = [](const std::string& path, const std::string& model_name, const std::string& model) {
+      int err = 0;
+      zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+      REQUIRE(z);
+      const std::string rels =
+          "<?xml version=\"1.0\"?><Relationships xmlns=\"http://schemas.openxmlformats.org/package/2006/"
+          "relationships\"><Relationship Target=\"/" +
+          model_name +
+          "\" Id=\"r0\" Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/>"
+          "</Relationships>";
+      // The texts outlive zip_close, which reads them.
+      static std::vector<std::string> texts;
+      texts = {rels, model};
+      const std::string names[] = {"_rels/.rels", model_name};
+      for (int i = 0; i < 2; ++i)
+        REQUIRE(zip_file_add(z, names[i].c_str(), zip_source_buffer(z, texts[i].data(), texts[i].size(), 0),
+                             ZIP_FL_OVERWRITE) >= 0);
+      REQUIRE(zip_close(z) == 0);
+    };
+    // A unit tetrahedron (edges 1 along the axes); the build places it twice: itself moved by
+    // (2, 0, 0), and a component of a second object scaled by 2 and moved by (0, 5, 0); in cm.
+    const std::string tetra =
+        "<mesh><vertices><vertex x=\"0\" y=\"0\" z=\"0\"/><vertex x=\"1\" y=\"0\" z=\"0\"/><vertex x=\"0\" y=\"1\" "
+        "z=\"0\"/><vertex x=\"0\" y=\"0\" z=\"1\"/></vertices><triangles><triangle v1=\"0\" v2=\"2\" v3=\"1\"/>"
+        "<triangle v1=\"0\" v2=\"1\" v3=\"3\"/><triangle v1=\"0\" v2=\"3\" v3=\"2\"/><triangle v1=\"1\" v2=\"2\" "
+        "v3=\"3\"/></triangles></mesh>";
+    const std::string model =
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?><model unit=\"centimeter\" "
+        "xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\"><resources><object id=\"1\" "
+        "type=\"model\">" +
+        tetra +
+        "</object><object id=\"2\" type=\"model\"><components><component objectid=\"1\" transform=\"2 0 0 0 2 0 0 0 "
+        "2 0 5 0\"/></components></object></resources><build><item objectid=\"1\" transform=\"1 0 0 0 1 0 0 0 1 2 "
+        "0 0\"/><item objectid=\"2\"/></build></model>";
+    write_3mf("two.3mf", "3D/Objects/two.model", model);
+    TargetInfo info;
+    const Mesh m = read_target(with_target("two.3mf"), &info);
+    const MeshReport r = analyze(m);
+    CHECK(r.closed_manifold());
+    CHECK(r.components == 2);
+    // mm: (1/6 + 8/6) cm³ = 1500 mm³; x from 0 (the scaled one) to 30, y from 0 to 70.
+    CHECK(r.volume == doctest::Approx(1500));
+    CHECK(r.bbox.min.x == doctest::Approx(0));
+    CHECK(r.bbox.max.x == doctest::Approx(30));
+    CHECK(r.bbox.max.y == doctest::Approx(70));
+    CHECK(r.bbox.max.z == doctest::Approx(20));
+    // Broken packages say what is wrong.
+    write("not.3mf", "plain text");
+    CHECK(error_of(with_target("not.3mf")).find("not a 3MF package") != std::string::npos);
+    write_3mf("bad.3mf", "3D/3dmodel.model", "<model><resources/><build><item objectid=\"9\"/></build></model>");
+    CHECK(error_of(with_target("bad.3mf")).find("names object 9, which is not there") != std::string::npos);
+    write_3mf("idx.3mf", "3D/3dmodel.model",
+              "<model><resources><object id=\"1\"><mesh><vertices><vertex x=\"0\" y=\"0\" z=\"0\"/></vertices>"
+              "<triangles><triangle v1=\"0\" v2=\"1\" v3=\"2\"/></triangles></mesh></object></resources><build>"
+              "<item objectid=\"1\"/></build></model>");
+    CHECK(error_of(with_target("idx.3mf")).find("names vertex 1 of a mesh of 1") != std::string::npos);
   }
 
   TEST_CASE("an inside-out mesh is reoriented and the repair reported") {

@@ -42,6 +42,7 @@
 
 #include "popup90/base/error.hpp"
 #include "popup90/base/files.hpp"
+#include "popup90/geom/mesh_3mf.hpp"
 
 namespace popup90 {
 
@@ -433,8 +434,8 @@ SM read_mesh(const Design& d, TargetInfo& inf) {
   if (const std::string why = file_problem(path); !why.empty()) throw Error(where + ": " + why);
   const std::string ext = p.extension().string();
   if (ext != ".stl" && ext != ".STL" && ext != ".off" && ext != ".OFF" && ext != ".obj" && ext != ".OBJ" &&
-      ext != ".ply" && ext != ".PLY")
-    throw Error(where + ": unsupported format " + quote_text(ext) + " (STL, OFF, OBJ or PLY)");
+      ext != ".ply" && ext != ".PLY" && ext != ".3mf" && ext != ".3MF")
+    throw Error(where + ": unsupported format " + quote_text(ext) + " (STL, OFF, OBJ, PLY or 3MF)");
   if (fs::file_size(p, ec) == 0) throw Error(where + ": the file is empty");
 
   inf = TargetInfo{};
@@ -450,6 +451,12 @@ SM read_mesh(const Design& d, TargetInfo& inf) {
     }
   } else if (ext == ".off" || ext == ".OFF") {
     soup = read_off(path, where);
+  } else if (ext == ".3mf" || ext == ".3MF") {
+    try {
+      soup = soup_of(read_3mf(path));
+    } catch (const Error& e) {
+      throw Error(d.source_path + ": target.file: " + e.what());
+    }
   }
   // Counted as read: STL and OFF before a mesh is built of them, OBJ and PLY after.
   auto limit = [&](size_t n) {
