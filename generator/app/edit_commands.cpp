@@ -221,7 +221,7 @@ void add_edit_commands(CLI::App& app, Command& chosen) {
   ini->add_option("-o,--output", ia->out, "the new *.popup.json")->required();
   ini->add_option("--target", ia->target, "target mesh (STL, OFF, OBJ, PLY, 3MF); the base fits its bounding box");
   ini->add_option("--up", ia->up, "the target's axis that points up: x, -x, y, -y, z or -z (default z)")
-      ->check(CLI::IsMember({"x", "-x", "y", "-y", "z", "-z"}));
+      ->check(CLI::IsMember(kUpAxes));
   ini->add_option("--rotate", ia->rotate,
                   "rx,ry,rz: degrees about x, then y, then z (about the mesh's centre), before --up")
       ->delimiter(',')

@@ -67,7 +67,10 @@ Built build_program(const Design& d, const Kinematics& k, const Mesh* target, cs
   std::vector<PatchRef> refs{{0, PatchKind::vertical}, {0, PatchKind::horizontal}};
   for (const auto& c : d.components)
     refs.push_back({c.id, PatchKind::vertical}), refs.push_back({c.id, PatchKind::horizontal});
-  for (const PatchRef& r : refs) b.prog.patches.push_back(slab_patch(b, r)), b.notes.patches[r];
+  for (const PatchRef& r : refs) {
+    b.prog.patches.push_back(slab_patch(b, r));
+    b.notes.patches[r] = {};  // every patch has notes (a rectangle until a step says otherwise)
+  }
   b.notes.stats.patches = static_cast<int>(refs.size()) - 2;
   if (target) {
     std::vector<csg::Interval> ranges;

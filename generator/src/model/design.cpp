@@ -2,6 +2,7 @@
 // length grid.
 #include "popup90/model/design.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -9,9 +10,7 @@
 
 namespace popup90 {
 
-bool valid_up_axis(const std::string& up) {
-  return up == "x" || up == "-x" || up == "y" || up == "-y" || up == "z" || up == "-z";
-}
+bool valid_up_axis(const std::string& up) { return std::find(kUpAxes.begin(), kUpAxes.end(), up) != kUpAxes.end(); }
 
 const char* to_string(FoldKind k) {
   switch (k) {

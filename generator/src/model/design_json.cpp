@@ -152,8 +152,11 @@ Design parse_design(const std::string& text, const std::string& file) {
     if (t.has("scale")) tg.scale = t.at("scale").length();
     if (t.has("up")) {
       const std::string up = t.at("up").string();
-      if (!valid_up_axis(up))
-        t.at("up").fail("must be one of \"x\", \"-x\", \"y\", \"-y\", \"z\", \"-z\", got " + quote_text(up));
+      if (!valid_up_axis(up)) {
+        std::string list;
+        for (const auto& a : kUpAxes) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+        t.at("up").fail("must be one of " + list + ", got " + quote_text(up));
+      }
       tg.up = up;
     }
     if (t.has("translate")) tg.translate = t.at("translate").vec3(false);

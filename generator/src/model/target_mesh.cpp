@@ -425,6 +425,27 @@ std::string target_path(const Design& d) {
   return p.lexically_normal().string();
 }
 
+namespace {
+// The rigid part of a target's placement: target.rotate about the mesh's bounding-box centre, then
+// its up axis to +z (scale and translate follow). No rotation leaves the coordinates untouched.
+struct Orientation {
+  Orientation(const Target& t, const SM& sm) : up(t.up), turn(target_rotation(t)) {
+    const CGAL::Bbox_3 b = PMP::bbox(sm);
+    centre = Vec3((b.xmin() + b.xmax()) / 2, (b.ymin() + b.ymax()) / 2, (b.zmin() + b.zmax()) / 2);
+    turned = t.rotate != std::array<double, 3>{0, 0, 0};
+  }
+  Vec3 operator()(const K::Point_3& q) const {
+    Vec3 r(q.x(), q.y(), q.z());
+    if (turned) r = turn * (r - centre) + centre;
+    return up_to_z(up, r);
+  }
+  std::string up;
+  glm::dmat3 turn;
+  Vec3 centre;
+  bool turned = false;
+};
+}  // namespace
+
 // The mesh of the design's target file as read (no repair, no placement); `inf` gets its path.
 SM read_mesh(const Design& d, TargetInfo& inf) {
   const std::string path = target_path(d);
@@ -557,19 +578,13 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     inf.repairs.push_back("reversed the face orientation (it was inside out)");
   }
 
-  // Place (SPEC §7): rotate about the bounding-box centre, x then y then z; the up axis to +z;
-  // scale; translate.
-  const CGAL::Bbox_3 bb = PMP::bbox(sm);
-  const Vec3 centre((bb.xmin() + bb.xmax()) / 2, (bb.ymin() + bb.ymax()) / 2, (bb.zmin() + bb.zmax()) / 2);
-  const glm::dmat3 turn = target_rotation(t);
-  const bool turned = t.rotate != std::array<double, 3>{0, 0, 0};
+  // Place (SPEC §7): orient (rotate, up), scale, translate.
+  const Orientation orient(t, sm);
   Mesh m;
   std::vector<uint32_t> idx(sm.number_of_vertices() + sm.number_of_removed_vertices(), 0);
   for (auto v : sm.vertices()) {
     const auto& q = sm.point(v);
-    Vec3 r(q.x(), q.y(), q.z());
-    if (turned) r = turn * (r - centre) + centre;
-    r = up_to_z(t.up, r) * t.scale + Vec3(t.translate[0], t.translate[1], t.translate[2]);
+    Vec3 r = orient(q) * t.scale + Vec3(t.translate[0], t.translate[1], t.translate[2]);
     // As written to NAME.target.stl: every engine sees the same target.
     volatile float fx = static_cast<float>(r.x), fy = static_cast<float>(r.y), fz = static_cast<float>(r.z);
     r = Vec3(fx, fy, fz);
@@ -593,14 +608,10 @@ Mesh read_target(const Design& d, TargetInfo* info) {
 Vec3 target_extent(const Design& d) {
   TargetInfo inf;
   const SM sm = read_mesh(d, inf);
-  const Target& t = *d.target;
-  const CGAL::Bbox_3 bb = PMP::bbox(sm);
-  const Vec3 centre((bb.xmin() + bb.xmax()) / 2, (bb.ymin() + bb.ymax()) / 2, (bb.zmin() + bb.zmax()) / 2);
-  const glm::dmat3 turn = target_rotation(t);
+  const Orientation orient(*d.target, sm);
   Vec3 lo(1e300), hi(-1e300);
   for (auto v : sm.vertices()) {
-    const auto& q = sm.point(v);
-    const Vec3 r = up_to_z(t.up, turn * (Vec3(q.x(), q.y(), q.z()) - centre) + centre);
+    const Vec3 r = orient(sm.point(v));
     lo = glm::min(lo, r), hi = glm::max(hi, r);
   }
   return hi - lo;

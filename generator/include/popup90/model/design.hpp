@@ -29,7 +29,8 @@ struct Target {
   bool repair = true;                     // an open or self-intersecting mesh is repaired (false: refused)
   std::array<double, 3> rotate{0, 0, 0};  // degrees about x, then y, then z, about the mesh's bbox centre
 };
-// Whether `up` names a signed axis a target may point up.
+// The signed axes a target's `up` may name, and whether `up` is one of them.
+inline const std::vector<std::string> kUpAxes{"x", "-x", "y", "-y", "z", "-z"};
 bool valid_up_axis(const std::string& up);
 
 // Print parameters (paper §3.2), millimetres.
