@@ -44,7 +44,7 @@ popup90_layer(geom SOURCES src/geom/mesh.cpp src/geom/mesh_3mf.cpp src/geom/proj
   PRIVATE PkgConfig::polyclipping PkgConfig::libzip PkgConfig::tinyxml2)
 popup90_layer(model
   SOURCES src/model/constraints.cpp src/model/design.cpp src/model/design_edit.cpp src/model/design_json.cpp
-          src/model/kinematics.cpp src/model/plate.cpp src/model/profiles.cpp src/model/prototype_layout.cpp
+          src/model/kinematics.cpp src/model/param_ranges.cpp src/model/plate.cpp src/model/profiles.cpp src/model/prototype_layout.cpp
           src/model/target_mesh.cpp
   PUBLIC popup90_geom PRIVATE CGAL::CGAL)
 popup90_layer(csg SOURCES src/csg/csg.cpp src/csg/node_key.cpp PUBLIC popup90_model)
@@ -55,8 +55,8 @@ popup90_layer(scad
 popup90_layer(verify SOURCES src/verify/fold_check.cpp src/verify/printability.cpp PUBLIC popup90_model PRIVATE CGAL::CGAL)
 popup90_layer(build
   SOURCES src/build/builder.cpp src/build/cutouts.cpp src/build/islands.cpp src/build/relief.cpp src/build/slabs.cpp
-          src/build/trim.cpp
-  PUBLIC popup90_csg)
+          src/build/strips.cpp src/build/trim.cpp
+  PUBLIC popup90_csg PRIVATE PkgConfig::polyclipping)
 popup90_layer(products
   SOURCES src/products/report.cpp src/products/slicer.cpp src/products/svg.cpp src/products/threemf.cpp
   PUBLIC popup90_csg popup90_verify PRIVATE PkgConfig::libzip popup90_resources)

@@ -23,7 +23,8 @@ set_tests_properties(reference.prototype_bunny PROPERTIES SKIP_RETURN_CODE 77
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/reference)
 
 add_executable(popup90_e2e unit/main.cpp e2e/test_render.cpp e2e/test_targets.cpp e2e/test_verify.cpp e2e/test_outputs.cpp
-                           e2e/test_bad_inputs.cpp e2e/test_files.cpp e2e/test_golden.cpp e2e/test_limits.cpp e2e/test_design_loop.cpp e2e/test_tune.cpp)
+                           e2e/test_bad_inputs.cpp e2e/test_files.cpp e2e/test_golden.cpp e2e/test_limits.cpp e2e/test_design_loop.cpp e2e/test_tune.cpp
+                           e2e/test_customizer.cpp)
 target_link_libraries(popup90_e2e PRIVATE popup90_core doctest::doctest)
 target_compile_definitions(popup90_e2e PRIVATE ${TEST_DEFS} POPUP90_BIN="$<TARGET_FILE:popup90>")
 add_dependencies(popup90_e2e popup90)
@@ -41,6 +42,8 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "golden|golden: every example*" "files.concurrent_edits|files: two edits*" "files.concurrent_renders|files: renders into one folder*"
              "files.signals|files: SIGTERM*" "files.reproducible|files: outputs are the same bytes*" "limits.components|limits: 500 components*" "limits.triangles|limits: a target of a million*"
              "tutorial|design loop: the README tutorial*" "watch|design loop: watch*"
+             "customizer.bunny|customizer: the bunny*" "customizer.torus|customizer: the torus*" "customizer.double_torus|customizer: the double torus*"
+             "customizer.tower|customizer: the tower*" "customizer.reference|customizer: the authors'*" "customizer.openscad|customizer: openscad*"
              "tune.plate|tune: the calibration plate*" "tune.refused|tune: a calibration plate that*" "tune.profiles|tune: a profile*")
   string(REPLACE "|" ";" pair ${pair})
   list(GET pair 0 name)

@@ -144,10 +144,10 @@ int render_command(const DesignArgs& a) {
     for (const auto& x : p.target_info.repairs) repairs += (repairs.empty() ? " (repaired: " : "; ") + x;
     if (!repairs.empty()) repairs += ")";
     std::printf(
-        "target %s: %zu triangles%s; %d patches: %d trimmed, %d kept their rectangle, %d islands removed; relief "
-        "%.0f mm3\n",
+        "target %s: %zu triangles%s; %d patches: %d trimmed, %d kept their rectangle, %d islands and %d strips "
+        "narrower than the nozzle removed; relief %.0f mm3\n",
         p.target_info.path.c_str(), p.target_info.triangles, repairs.c_str(), st.patches, st.trimmed, st.fallbacks,
-        st.islands, st.relief_volume);
+        st.islands, st.strips, st.relief_volume);
     for (const auto& n : p.notes.decisions) std::printf("  %s\n", n.c_str());
   }
   std::printf("wrote %s: %s (%s: %.1f s)\n", a.out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);

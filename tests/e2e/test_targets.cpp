@@ -64,7 +64,7 @@ TEST_CASE("the torus keeps its hole: trimmed ring, no material behind it") {
   fs::remove_all(out);
   const Mesh m = render_with("torus", "native", out);
   const Prepared prep = prepare(example("torus"));
-  CHECK(prep.notes.decisions.empty());  // nothing fell back
+  CHECK(prep.notes.stats.fallbacks == 0);  // nothing fell back
   // The hole's centre (x 50, height 27 on V(1)) unfolds to y' = Y_V + 27: no material there,
   // while the ring around it (height 27 + 20) has slab and relief.
   const auto& c = prep.kin.component(1);

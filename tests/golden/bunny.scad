@@ -2,24 +2,26 @@
 // bunny.popup.json. Method: Fujikawa & Ijiri, "Fabricatable 90° Pop-ups", Pacific Graphics 2023.
 //
 // Print it flat (part = "print", one piece, bed at z = 0), fold the base to 90 degrees and it
-// pops up. Tune the print parameters in the Customizer or with `openscad -D T=2.4 ...`: every
-// length that depends on them is an expression below, so the solid re-renders exactly. The
-// design itself (component sizes) lives in bunny.popup.json; regenerate with popup90 after editing it.
+// pops up. Tune the print parameters in the Customizer or with `openscad -D T=...` within the
+// ranges their sliders offer: every length that depends on them is an expression below, and what
+// popup90 decided at this file's values (trimming, islands, strips) holds across those ranges; an
+// assert stops a render outside them. The design itself (component sizes) lives in
+// bunny.popup.json; regenerate with popup90 after editing it.
 // As a library: `use <bunny.scad>` gives bunny_print() and bunny_folded(theta), whose
 // parameters default to this file's.
 //
 // Design: 7 components on a 100.0 x 76.0 x 46.0 mm base (width x wall height x floor depth)
-// popup90-hash: db6363d60776636a
+// popup90-hash: a9f485ef018f1b8f
 
 /* [Print parameters] */
 // Patch thickness T (mm)
-T = 2; // [0.6:0.1:5]
+T = 2; // [1.8:0.1:2.2]
 // Hinge web thickness T_f, one or two layers (mm)
-T_f = 0.2; // [0.05:0.05:1]
+T_f = 0.2; // [0.1:0.05:0.3]
 // Gap g between patches that are not hinged (mm)
-g = 0.5; // [0.1:0.05:2]
+g = 0.5; // [0.45:0.05:0.6]
 // Hinge gap g_f (mm)
-g_f = 0.5; // [0.1:0.05:2]
+g_f = 0.5; // [0.4:0.05:0.6]
 // Nozzle diameter: the checks keep hinges and walls at least this wide (mm)
 nozzle = 0.4; // [0.2:0.05:1.2]
 
@@ -62,11 +64,20 @@ module bunny_folded(theta=theta, T=T, T_f=T_f, g=g, g_f=g_f) {
 }
 
 // The limits the design was checked against (popup90 check): T may not exceed the shortest
-// patch or free length (2.2 mm, minimum-height constraint).
+// patch or free length (2.2 mm, minimum-height constraint), and each parameter stays
+// in the range its slider offers, where this file's solid was checked to hold.
 module bunny_check(T, T_f, g, g_f) {
   assert(T_f > 0 && T_f < T, str("T_f = ", T_f, " must be between 0 and T = ", T));
   assert(T <= 2.2, str("T = ", T, " exceeds the shortest patch or free length, 2.2 mm"));
   assert(g > 0 && g_f > 0, "g and g_f must be > 0");
+  assert(T >= 1.8 - 1e-9, str("T = ", T, " is below 1.8: this file's decisions (trimming, islands, strips) were taken at T = 2.0 and made to hold from 1.8 to 2.2; popup90 generate -D T=... takes them again at another value"));
+  assert(T <= 2.2 + 1e-9, str("T = ", T, " is above 2.2: this file's decisions (trimming, islands, strips) were taken at T = 2.0 and made to hold from 1.8 to 2.2; popup90 generate -D T=... takes them again at another value"));
+  assert(T_f >= 0.1 - 1e-9, str("T_f = ", T_f, " is below 0.1: this file's decisions (trimming, islands, strips) were taken at T_f = 0.2 and made to hold from 0.1 to 0.3; popup90 generate -D T_f=... takes them again at another value"));
+  assert(T_f <= 0.3 + 1e-9, str("T_f = ", T_f, " is above 0.3: this file's decisions (trimming, islands, strips) were taken at T_f = 0.2 and made to hold from 0.1 to 0.3; popup90 generate -D T_f=... takes them again at another value"));
+  assert(g >= 0.45 - 1e-9, str("g = ", g, " is below 0.45: at 0.4 the design breaks a constraint (base: fold length: the base fold keeps a hinge of 0.0 mm at x [40.8, 40.8] < nozzle = 0.4 (next to components 1, 3, 4, 6))"));
+  assert(g <= 0.6 + 1e-9, str("g = ", g, " is above 0.6: this file's decisions (trimming, islands, strips) were taken at g = 0.5 and made to hold from 0.45 to 0.6; popup90 generate -D g=... takes them again at another value"));
+  assert(g_f >= 0.4 - 1e-9, str("g_f = ", g_f, " is below 0.4: this file's decisions (trimming, islands, strips) were taken at g_f = 0.5 and made to hold from 0.4 to 0.6; popup90 generate -D g_f=... takes them again at another value"));
+  assert(g_f <= 0.6 + 1e-9, str("g_f = ", g_f, " is above 0.6: this file's decisions (trimming, islands, strips) were taken at g_f = 0.5 and made to hold from 0.4 to 0.6; popup90 generate -D g_f=... takes them again at another value"));
 }
 
 // Every patch at angle theta.
@@ -481,7 +492,62 @@ module trimmed_7_vertical() {
 module base_wall() {
   difference() {
     difference() {
-      p90_slab(x=[0, 100], y=[0, 76], hinge=[$g_f / 2, 0], bevel=false, lip=[0.01, 0]);
+      difference() {
+        p90_slab(x=[0, 100], y=[0, 76], hinge=[$g_f / 2, 0], bevel=false, lip=[0.01, 0]);
+        p90_outline_cut(x=[10 - $g, 40.39990234375 + $g], y=[-15, 60], top=77) {  // cut-out of component 1: its outline offset by g
+          p90_flatten("vertical", [10, -15, 0])
+            trimmed_1_vertical();
+          p90_flatten("horizontal", [10, 0, 60])
+            trimmed_1_horizontal();
+        }
+        p90_outline_cut(x=[41.199951171875 - $g, 48.099853515625 + $g], y=[-22.10009765625, 40.199951171875], top=77) {  // cut-out of component 3: its outline offset by g
+          p90_flatten("vertical", [41.199951171875, -22.10009765625, 0])
+            trimmed_3_vertical();
+          p90_flatten("horizontal", [41.199951171875, 0, 40.199951171875])
+            trimmed_3_horizontal();
+        }
+        p90_outline_cut(x=[48.800048828125 - $g, 66.400146484375 + $g], y=[-24.699951171875, 38.199951171875], top=77) {  // cut-out of component 4: its outline offset by g
+          p90_slab(x=[48.800048828125, 66.400146484375], y=[-24.699951171875, 13.5], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0.01]);
+          p90_flatten("horizontal", [48.800048828125, 0, 38.199951171875])
+            trimmed_4_horizontal();
+        }
+        p90_outline_cut(x=[67.10009765625 - $g, 91.10009765625 + $g], y=[-14.60009765625, 38.60009765625], top=77) {  // cut-out of component 6: its outline offset by g
+          p90_flatten("vertical", [67.10009765625, -14.60009765625, 0])
+            trimmed_6_vertical();
+          p90_flatten("horizontal", [67.10009765625, 0, 38.60009765625])
+            trimmed_6_horizontal();
+        }
+        p90_outline_cut(x=[31.89990234375 - $g, 52 + $g], y=[51.449951171875, 64.050048828125], top=77) {  // cut-out of component 2: its outline offset by g
+          p90_flatten("vertical", [31.89990234375, -8.550048828125, 60])
+            trimmed_2_vertical();
+          p90_flatten("horizontal", [31.89990234375, 0, 64.050048828125])
+            trimmed_2_horizontal();
+        }
+        p90_outline_cut(x=[53.300048828125 - $g, 66.400146484375 + $g], y=[-28.699951171875, 7.10009765625], top=77) {  // cut-out of component 5: its outline offset by g
+          p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
+            trimmed_5_vertical();
+          p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
+            trimmed_5_horizontal();
+        }
+        p90_outline_cut(x=[67.10009765625 - $g, 71.60009765625 + $g], y=[-24.300048828125, 21.7998046875], top=77) {  // cut-out of component 7: its outline offset by g
+          p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
+            trimmed_7_vertical();
+          p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
+            trimmed_7_horizontal();
+        }
+      }
+      p90_box(x=[26.665682, 31.699902], y=[55.382162, 59.29], z=[-77, 0.3]);  // island: not connected to the concave hinge, removed
+    }
+    p90_outline_cut(x=[34.21835, 45.392289], y=[48.742413, 59.542503], top=77, fill=[[[36.777373, 51.055131], [37.260087, 51.448951], [43.627812, 51.448951], [44.31463, 52.460951], [40.690187, 52.460951], [41.42581, 53.544875], [40.34167, 54.739], [44.392289, 54.739], [43.936526, 55.241], [37.018743, 55.241], [36.984151, 54.875119], [37.400793, 54.723231], [40.155369, 54.197389], [40.788603, 53.499912], [40.276271, 52.745001], [40.224049, 52.70206], [39.310511, 51.970951], [36.730785, 51.970951], [36.455561, 51.565414], [36.455561, 51.440416], [36.257611, 51.273739], [35.21835, 49.742413]], [[43.981989, 56.261], [40.250845, 56.261], [42.80773, 58.009305], [42.9537, 58.048152], [42.859307, 58.542503], [42.595447, 58.472283], [40.152873, 56.80214], [37.400793, 56.276769], [36.984144, 56.124879], [37.018754, 55.759], [44.282704, 55.759]]]) {  // strips narrower than the nozzle (decided at the design's values), removed
+    }
+  }
+}
+
+// Base floor: x [0, 100.0], flat y [-46.0, 0.0]; the base fold web is centred on y = 0.
+module base_floor() {
+  difference() {
+    difference() {
+      p90_slab(x=[0, 100], y=[0, -46], hinge=[$g_f / 2, 0], bevel=false);
       p90_outline_cut(x=[10 - $g, 40.39990234375 + $g], y=[-15, 60], top=77) {  // cut-out of component 1: its outline offset by g
         p90_flatten("vertical", [10, -15, 0])
           trimmed_1_vertical();
@@ -505,12 +571,6 @@ module base_wall() {
         p90_flatten("horizontal", [67.10009765625, 0, 38.60009765625])
           trimmed_6_horizontal();
       }
-      p90_outline_cut(x=[31.89990234375 - $g, 52 + $g], y=[51.449951171875, 64.050048828125], top=77) {  // cut-out of component 2: its outline offset by g
-        p90_flatten("vertical", [31.89990234375, -8.550048828125, 60])
-          trimmed_2_vertical();
-        p90_flatten("horizontal", [31.89990234375, 0, 64.050048828125])
-          trimmed_2_horizontal();
-      }
       p90_outline_cut(x=[53.300048828125 - $g, 66.400146484375 + $g], y=[-28.699951171875, 7.10009765625], top=77) {  // cut-out of component 5: its outline offset by g
         p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
           trimmed_5_vertical();
@@ -524,48 +584,7 @@ module base_wall() {
           trimmed_7_horizontal();
       }
     }
-    p90_box(x=[26.955682, 31.409902], y=[55.672162, 59], z=[-2.01, 0.01]);  // island: not connected to the concave hinge, removed
-  }
-}
-
-// Base floor: x [0, 100.0], flat y [-46.0, 0.0]; the base fold web is centred on y = 0.
-module base_floor() {
-  difference() {
-    p90_slab(x=[0, 100], y=[0, -46], hinge=[$g_f / 2, 0], bevel=false);
-    p90_outline_cut(x=[10 - $g, 40.39990234375 + $g], y=[-15, 60], top=77) {  // cut-out of component 1: its outline offset by g
-      p90_flatten("vertical", [10, -15, 0])
-        trimmed_1_vertical();
-      p90_flatten("horizontal", [10, 0, 60])
-        trimmed_1_horizontal();
-    }
-    p90_outline_cut(x=[41.199951171875 - $g, 48.099853515625 + $g], y=[-22.10009765625, 40.199951171875], top=77) {  // cut-out of component 3: its outline offset by g
-      p90_flatten("vertical", [41.199951171875, -22.10009765625, 0])
-        trimmed_3_vertical();
-      p90_flatten("horizontal", [41.199951171875, 0, 40.199951171875])
-        trimmed_3_horizontal();
-    }
-    p90_outline_cut(x=[48.800048828125 - $g, 66.400146484375 + $g], y=[-24.699951171875, 38.199951171875], top=77) {  // cut-out of component 4: its outline offset by g
-      p90_slab(x=[48.800048828125, 66.400146484375], y=[-24.699951171875, 13.5], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0.01]);
-      p90_flatten("horizontal", [48.800048828125, 0, 38.199951171875])
-        trimmed_4_horizontal();
-    }
-    p90_outline_cut(x=[67.10009765625 - $g, 91.10009765625 + $g], y=[-14.60009765625, 38.60009765625], top=77) {  // cut-out of component 6: its outline offset by g
-      p90_flatten("vertical", [67.10009765625, -14.60009765625, 0])
-        trimmed_6_vertical();
-      p90_flatten("horizontal", [67.10009765625, 0, 38.60009765625])
-        trimmed_6_horizontal();
-    }
-    p90_outline_cut(x=[53.300048828125 - $g, 66.400146484375 + $g], y=[-28.699951171875, 7.10009765625], top=77) {  // cut-out of component 5: its outline offset by g
-      p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
-        trimmed_5_vertical();
-      p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
-        trimmed_5_horizontal();
-    }
-    p90_outline_cut(x=[67.10009765625 - $g, 71.60009765625 + $g], y=[-24.300048828125, 21.7998046875], top=77) {  // cut-out of component 7: its outline offset by g
-      p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
-        trimmed_7_vertical();
-      p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
-        trimmed_7_horizontal();
+    p90_outline_cut(x=[75.123424, 85.029869], y=[-15.091098, -10.023081], top=77, fill=[[[83.821903, -13.589098], [79.413965, -13.589098], [79.350234, -13.268757], [80.303692, -12.873747], [81.083047, -12.490393], [82.65963, -11.666481], [82.953021, -11.491738], [82.758869, -11.023081], [82.414748, -11.228038], [80.85595, -12.042656], [80.09664, -12.41615], [78.076411, -13.253116], [77.098844, -13.818429], [76.123424, -14.089368], [76.12366, -14.091098], [84.029869, -14.091098]]]) {  // strips narrower than the nozzle (decided at the design's values), removed
     }
   }
 }
@@ -651,7 +670,9 @@ module patch_2_vertical() {
     p90_flatten("vertical", [31.89990234375, -8.550048828125, 60])
       trimmed_2_vertical();
     p90_cut(x=[40.39990234375, 53], y=[50.449951171875, 51.469951171875 + $g], top=77);  // overhang beyond the horizontal patch of component 1 (x > 40.4): no hinge, gap g
+    p90_cut(x=[40.39990234375, 53], y=[50.449951171875, 51.469951171875 + $g_f], top=77);  // overhang beyond the horizontal patch of component 1 (x > 40.4): no hinge, its hinge web (g_f) cut too, so no flap of it is left
     p90_cut(x=[36.456561, 40.39990234375], y=[50.449951171875, 51.469951171875 + $g], top=77);  // no support under the concave fold (the horizontal patch of component 1 is trimmed away at x [36.457, 40.4]): no hinge, gap g
+    p90_cut(x=[36.456561, 40.39990234375], y=[50.449951171875, 51.469951171875 + $g_f], top=77);  // no support under the concave fold (the horizontal patch of component 1 is trimmed away at x [36.457, 40.4]): no hinge, its hinge web (g_f) cut too, so no flap of it is left
   }
 }
 

@@ -2,14 +2,16 @@
 // siblings.popup.json. Method: Fujikawa & Ijiri, "Fabricatable 90° Pop-ups", Pacific Graphics 2023.
 //
 // Print it flat (part = "print", one piece, bed at z = 0), fold the base to 90 degrees and it
-// pops up. Tune the print parameters in the Customizer or with `openscad -D T=2.4 ...`: every
-// length that depends on them is an expression below, so the solid re-renders exactly. The
-// design itself (component sizes) lives in siblings.popup.json; regenerate with popup90 after editing it.
+// pops up. Tune the print parameters in the Customizer or with `openscad -D T=...` within the
+// ranges their sliders offer: every length that depends on them is an expression below, and what
+// popup90 decided at this file's values (trimming, islands, strips) holds across those ranges; an
+// assert stops a render outside them. The design itself (component sizes) lives in
+// siblings.popup.json; regenerate with popup90 after editing it.
 // As a library: `use <siblings.scad>` gives siblings_print() and siblings_folded(theta), whose
 // parameters default to this file's.
 //
 // Design: 3 components on a 120.0 x 60.0 x 50.0 mm base (width x wall height x floor depth)
-// popup90-hash: 4548aa321474c689
+// popup90-hash: 4064d9022c6071c7
 
 /* [Print parameters] */
 // Patch thickness T (mm)
@@ -62,11 +64,20 @@ module siblings_folded(theta=theta, T=T, T_f=T_f, g=g, g_f=g_f) {
 }
 
 // The limits the design was checked against (popup90 check): T may not exceed the shortest
-// patch or free length (15 mm, minimum-height constraint).
+// patch or free length (15 mm, minimum-height constraint), and each parameter stays
+// in the range its slider offers, where this file's solid was checked to hold.
 module siblings_check(T, T_f, g, g_f) {
   assert(T_f > 0 && T_f < T, str("T_f = ", T_f, " must be between 0 and T = ", T));
   assert(T <= 15, str("T = ", T, " exceeds the shortest patch or free length, 15 mm"));
   assert(g > 0 && g_f > 0, "g and g_f must be > 0");
+  assert(T >= 0.6 - 1e-9, str("T = ", T, " is below 0.6: the end of the slider"));
+  assert(T <= 5 + 1e-9, str("T = ", T, " is above 5: the end of the slider"));
+  assert(T_f >= 0.05 - 1e-9, str("T_f = ", T_f, " is below 0.05: the end of the slider"));
+  assert(T_f <= 1 + 1e-9, str("T_f = ", T_f, " is above 1: the end of the slider"));
+  assert(g >= 0.1 - 1e-9, str("g = ", g, " is below 0.1: the end of the slider"));
+  assert(g <= 2 + 1e-9, str("g = ", g, " is above 2: the end of the slider"));
+  assert(g_f >= 0.1 - 1e-9, str("g_f = ", g_f, " is below 0.1: the end of the slider"));
+  assert(g_f <= 2 + 1e-9, str("g_f = ", g_f, " is above 2: the end of the slider"));
 }
 
 // Every patch at angle theta.

@@ -2,24 +2,26 @@
 // tower.popup.json. Method: Fujikawa & Ijiri, "Fabricatable 90° Pop-ups", Pacific Graphics 2023.
 //
 // Print it flat (part = "print", one piece, bed at z = 0), fold the base to 90 degrees and it
-// pops up. Tune the print parameters in the Customizer or with `openscad -D T=2.4 ...`: every
-// length that depends on them is an expression below, so the solid re-renders exactly. The
-// design itself (component sizes) lives in tower.popup.json; regenerate with popup90 after editing it.
+// pops up. Tune the print parameters in the Customizer or with `openscad -D T=...` within the
+// ranges their sliders offer: every length that depends on them is an expression below, and what
+// popup90 decided at this file's values (trimming, islands, strips) holds across those ranges; an
+// assert stops a render outside them. The design itself (component sizes) lives in
+// tower.popup.json; regenerate with popup90 after editing it.
 // As a library: `use <tower.scad>` gives tower_print() and tower_folded(theta), whose
 // parameters default to this file's.
 //
 // Design: 4 components on a 100.0 x 82.0 x 44.0 mm base (width x wall height x floor depth)
-// popup90-hash: c7752ee213737ef9
+// popup90-hash: ee1fe7792a8cf279
 
 /* [Print parameters] */
 // Patch thickness T (mm)
-T = 2; // [0.6:0.1:5]
+T = 2; // [1.8:0.1:2.2]
 // Hinge web thickness T_f, one or two layers (mm)
-T_f = 0.2; // [0.05:0.05:1]
+T_f = 0.2; // [0.1:0.05:0.3]
 // Gap g between patches that are not hinged (mm)
-g = 0.5; // [0.1:0.05:2]
+g = 0.5; // [0.4:0.05:0.6]
 // Hinge gap g_f (mm)
-g_f = 0.5; // [0.1:0.05:2]
+g_f = 0.5; // [0.4:0.05:0.6]
 // Nozzle diameter: the checks keep hinges and walls at least this wide (mm)
 nozzle = 0.4; // [0.2:0.05:1.2]
 
@@ -62,11 +64,20 @@ module tower_folded(theta=theta, T=T, T_f=T_f, g=g, g_f=g_f) {
 }
 
 // The limits the design was checked against (popup90 check): T may not exceed the shortest
-// patch or free length (4 mm, minimum-height constraint).
+// patch or free length (4 mm, minimum-height constraint), and each parameter stays
+// in the range its slider offers, where this file's solid was checked to hold.
 module tower_check(T, T_f, g, g_f) {
   assert(T_f > 0 && T_f < T, str("T_f = ", T_f, " must be between 0 and T = ", T));
   assert(T <= 4, str("T = ", T, " exceeds the shortest patch or free length, 4 mm"));
   assert(g > 0 && g_f > 0, "g and g_f must be > 0");
+  assert(T >= 1.8 - 1e-9, str("T = ", T, " is below 1.8: this file's decisions (trimming, islands, strips) were taken at T = 2.0 and made to hold from 1.8 to 2.2; popup90 generate -D T=... takes them again at another value"));
+  assert(T <= 2.2 + 1e-9, str("T = ", T, " is above 2.2: this file's decisions (trimming, islands, strips) were taken at T = 2.0 and made to hold from 1.8 to 2.2; popup90 generate -D T=... takes them again at another value"));
+  assert(T_f >= 0.1 - 1e-9, str("T_f = ", T_f, " is below 0.1: this file's decisions (trimming, islands, strips) were taken at T_f = 0.2 and made to hold from 0.1 to 0.3; popup90 generate -D T_f=... takes them again at another value"));
+  assert(T_f <= 0.3 + 1e-9, str("T_f = ", T_f, " is above 0.3: this file's decisions (trimming, islands, strips) were taken at T_f = 0.2 and made to hold from 0.1 to 0.3; popup90 generate -D T_f=... takes them again at another value"));
+  assert(g >= 0.4 - 1e-9, str("g = ", g, " is below 0.4: this file's decisions (trimming, islands, strips) were taken at g = 0.5 and made to hold from 0.4 to 0.6; popup90 generate -D g=... takes them again at another value"));
+  assert(g <= 0.6 + 1e-9, str("g = ", g, " is above 0.6: this file's decisions (trimming, islands, strips) were taken at g = 0.5 and made to hold from 0.4 to 0.6; popup90 generate -D g=... takes them again at another value"));
+  assert(g_f >= 0.4 - 1e-9, str("g_f = ", g_f, " is below 0.4: this file's decisions (trimming, islands, strips) were taken at g_f = 0.5 and made to hold from 0.4 to 0.6; popup90 generate -D g_f=... takes them again at another value"));
+  assert(g_f <= 0.6 + 1e-9, str("g_f = ", g_f, " is above 0.6: this file's decisions (trimming, islands, strips) were taken at g_f = 0.5 and made to hold from 0.4 to 0.6; popup90 generate -D g_f=... takes them again at another value"));
 }
 
 // Every patch at angle theta.

@@ -2,18 +2,20 @@
 // tree.popup.json. Method: Fujikawa & Ijiri, "Fabricatable 90° Pop-ups", Pacific Graphics 2023.
 //
 // Print it flat (part = "print", one piece, bed at z = 0), fold the base to 90 degrees and it
-// pops up. Tune the print parameters in the Customizer or with `openscad -D T=2.4 ...`: every
-// length that depends on them is an expression below, so the solid re-renders exactly. The
-// design itself (component sizes) lives in tree.popup.json; regenerate with popup90 after editing it.
+// pops up. Tune the print parameters in the Customizer or with `openscad -D T=...` within the
+// ranges their sliders offer: every length that depends on them is an expression below, and what
+// popup90 decided at this file's values (trimming, islands, strips) holds across those ranges; an
+// assert stops a render outside them. The design itself (component sizes) lives in
+// tree.popup.json; regenerate with popup90 after editing it.
 // As a library: `use <tree.scad>` gives tree_print() and tree_folded(theta), whose
 // parameters default to this file's.
 //
 // Design: 4 components on a 100.0 x 70.0 x 50.0 mm base (width x wall height x floor depth)
-// popup90-hash: f1dba22796471e8a
+// popup90-hash: 71ce28c83be88a31
 
 /* [Print parameters] */
 // Patch thickness T (mm)
-T = 2; // [0.6:0.1:5]
+T = 2; // [0.6:0.1:4]
 // Hinge web thickness T_f, one or two layers (mm)
 T_f = 0.2; // [0.05:0.05:1]
 // Gap g between patches that are not hinged (mm)
@@ -62,11 +64,20 @@ module tree_folded(theta=theta, T=T, T_f=T_f, g=g, g_f=g_f) {
 }
 
 // The limits the design was checked against (popup90 check): T may not exceed the shortest
-// patch or free length (4 mm, minimum-height constraint).
+// patch or free length (4 mm, minimum-height constraint), and each parameter stays
+// in the range its slider offers, where this file's solid was checked to hold.
 module tree_check(T, T_f, g, g_f) {
   assert(T_f > 0 && T_f < T, str("T_f = ", T_f, " must be between 0 and T = ", T));
   assert(T <= 4, str("T = ", T, " exceeds the shortest patch or free length, 4 mm"));
   assert(g > 0 && g_f > 0, "g and g_f must be > 0");
+  assert(T >= 0.6 - 1e-9, str("T = ", T, " is below 0.6: the end of the slider"));
+  assert(T <= 4 + 1e-9, str("T = ", T, " is above 4: at 4.1 the design breaks a constraint (component 4: minimum height: depth 6.0 leaves 4.0 of the 10.0 mm floor in front, < T = 4.1)"));
+  assert(T_f >= 0.05 - 1e-9, str("T_f = ", T_f, " is below 0.05: the end of the slider"));
+  assert(T_f <= 1 + 1e-9, str("T_f = ", T_f, " is above 1: the end of the slider"));
+  assert(g >= 0.1 - 1e-9, str("g = ", g, " is below 0.1: the end of the slider"));
+  assert(g <= 2 + 1e-9, str("g = ", g, " is above 2: the end of the slider"));
+  assert(g_f >= 0.1 - 1e-9, str("g_f = ", g_f, " is below 0.1: the end of the slider"));
+  assert(g_f <= 2 + 1e-9, str("g_f = ", g_f, " is above 2: the end of the slider"));
 }
 
 // Every patch at angle theta.
@@ -140,6 +151,7 @@ module patch_3_vertical() {
   difference() {
     p90_slab(x=[75, 95], y=[25, 40], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0.01]);
     p90_cut(x=[85, 96], y=[24, 25.02 + $g]);  // overhang beyond the horizontal patch of component 1 (x > 85.0): no hinge, gap g
+    p90_cut(x=[85, 96], y=[24, 25.02 + $g_f]);  // overhang beyond the horizontal patch of component 1 (x > 85.0): no hinge, its hinge web (g_f) cut too, so no flap of it is left
   }
 }
 

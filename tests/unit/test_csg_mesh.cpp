@@ -68,7 +68,7 @@ TEST_SUITE("csg") {
     CHECK(cuts_of("base_wall") == 2);           // 1, and 3 which reaches above it
     CHECK(cuts_of("patch_1_vertical") == 2);    // 2 and 4 (4 reaches above 2's footprint)
     CHECK(cuts_of("patch_1_horizontal") == 1);  // 3
-    CHECK(cuts_of("patch_3_vertical") == 1);    // overhang beyond H(1)
+    CHECK(cuts_of("patch_3_vertical") == 2);    // overhang beyond H(1): gap g, and its web g_f
   }
 }
 

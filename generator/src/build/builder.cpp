@@ -12,7 +12,8 @@
 //    planar components cut their footprint widened by g in x;
 //  - where a component overhangs the patch its concave fold is hinged to, a full-thickness strip
 //    g long is cut at that end so it does not fuse with unrelated material beyond;
-//  - pieces of a patch not connected to its concave hinge (islands) are removed.
+//  - pieces of a patch not connected to its concave hinge (islands) are removed;
+//  - with a target, what of the print's top view is narrower than the nozzle is cut away.
 #include "popup90/build/builder.hpp"
 
 #include <algorithm>
@@ -28,6 +29,7 @@ Build::Build(const Design& d, const Kinematics& k, bool has_target, csg::Geometr
     : d(d), k(k), has_target(has_target), geo(geo), top(std::max(d.base.height, d.base.depth) + 1.0) {
   prog.name = d.name;
   prog.defaults = d.print;
+  prog.ranges = param_ranges(d, has_target);
   prog.card = k.card();
   if (has_target) prog.target_file = d.name + ".target.stl";
 }
@@ -94,6 +96,10 @@ Built build_program(const Design& d, const Kinematics& k, const Mesh* target, cs
       remove_islands(b, s);
     else
       assemble(b, s, true);
+  }
+  if (target) {
+    b.tell("removing strips narrower than the nozzle");
+    remove_strips(b);
   }
   // Trimmings of patches that fell back are used by nothing, nor is the relief of a trimmed
   // patch (its trimming holds its sweep).

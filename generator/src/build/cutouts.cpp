@@ -58,10 +58,10 @@ std::vector<csg::Cut> unsupported_cuts(Build& b, PatchRef r) {
   auto gap = [&](double x0, double x1) {
     if (x1 - x0 <= kOverhangTol) return;
     // Past the web's lip too: with the slab trimmed away there, a lip left over would be a flap.
-    const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - g, y1 = vert ? Expr(yc + kBlock) + g : Expr(yc + 1.0);
-    out.push_back({x0, x1, y0, y1,
-                   "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" + fmt_len(x0) +
-                       ", " + fmt_len(x1) + "]): no hinge, gap g"});
+    for (const auto& c : concave_end_gaps(r, cg, x0, x1))
+      out.push_back({c.x0, c.x1, c.y0, c.y1,
+                     "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" + fmt_len(x0) +
+                         ", " + fmt_len(x1) + "]): no hinge, " + c.why});
   };
   for (const auto& [x0, x1] : cover) {
     gap(x, std::min(x0, hi));
@@ -105,7 +105,10 @@ void assemble(Build& b, csg::PatchSolid& s, bool final) {
       // One node per component, shared by all its ancestors: the engine evaluates it once.
       NodeP& cut = b.outline_cut[dg.id];
       if (!cut) {
-        const auto fill = b.geo->outline_holes(b.prog, csg::outline_cut(band, outline, b.top, ""));
+        // Grown into the ring (which is cut anyway) by 0.02 mm, as another engine's offset of the
+        // same outline differs by its rounding, and by as much as the hole grows where g is smaller.
+        const double grow = 0.02 + (b.d.print.g - b.prog.ranges.g.lo);
+        const auto fill = b.geo->outline_holes(b.prog, csg::outline_cut(band, outline, b.top, ""), grow);
         cut = csg::outline_cut(band, outline, b.top,
                                "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
                                    (fill.empty() ? "" : ", holes filled (decided at g = " + fmt_len(b.d.print.g) + ")"),

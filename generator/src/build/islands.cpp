@@ -3,6 +3,7 @@
 // pass); pieces of a body not connected to its concave hinge (islands) are removed (SPEC §4.6).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <tuple>
 
 #include "build_state.hpp"
@@ -53,6 +54,8 @@ void fall_back_split(Build& b) {
   }
 }
 
+double island_drift(const Build& b) { return b.d.print.g - b.prog.ranges.g.lo + 0.1; }
+
 void remove_islands(Build& b, csg::PatchSolid& s) {
   const auto pieces = b.geo->pieces(b.prog, s.body);
   if (pieces.size() <= 1) return;
@@ -76,14 +79,29 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
     return std::tie(p.min.x, p.min.y, p.min.z, p.max.x, p.max.y, p.max.z) <
            std::tie(q.min.x, q.min.y, q.min.z, q.max.x, q.max.y, q.max.z);
   });
+  // An island's box must still hold it at every value the ranges offer: as g shrinks, the cut-outs
+  // around it narrow and it grows as much; T and g_f move its edges a little too. So its box
+  // reaches below any slab (where the island is slab) and as far past it as the hinged part leaves
+  // room for, with as much again to spare for the hinged part moving toward it.
+  const double drift = island_drift(b);
   for (const Box3& box : islands) {
-    const Box3 grown{snap(box.min - Vec3(kEps)), snap(box.max + Vec3(kEps))};
-    if (b.geo->pieces_meet(b.prog, s.body, kept, grown)) {
+    std::optional<Box3> cut;
+    for (const double m : {2 * drift, drift, 0.0}) {
+      const double grow = m > 0 ? m : kEps, spare = m > 0 ? drift : 0.0;
+      const double z0 = m > 0 && box.min.z <= -b.d.print.T + 1e-3 ? -b.top : box.min.z - grow;
+      const Box3 c{snap({box.min.x - grow, box.min.y - grow, z0}), snap(box.max + Vec3(grow))};
+      const Box3 room{snap(c.min - Vec3(spare, spare, 0)), snap(c.max + Vec3(spare))};
+      if (!b.geo->pieces_meet(b.prog, s.body, kept, room)) {
+        cut = c;
+        break;
+      }
+    }
+    if (!cut) {
       b.note(patch_name(s.ref) + ": an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
              "] is kept: its box overlaps the hinged part");
       continue;
     }
-    parts.push_back(csg::box_node({grown.min.x, grown.max.x, grown.min.y, grown.max.y, grown.min.z, grown.max.z},
+    parts.push_back(csg::box_node({cut->min.x, cut->max.x, cut->min.y, cut->max.y, cut->min.z, cut->max.z},
                                   "island: not connected to the concave hinge, removed"));
     b.notes.stats.islands++;
     b.note(patch_name(s.ref) + ": removed an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +

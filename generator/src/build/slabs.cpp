@@ -5,6 +5,17 @@
 
 namespace popup90::build {
 
+std::vector<csg::Cut> concave_end_gaps(PatchRef r, const ComponentGeometry& cg, double x0, double x1) {
+  const bool vert = r.kind == PatchKind::vertical;
+  const double yc = vert ? cg.Y_V : cg.Y_H;
+  // Vertical patches run toward +y from their concave end, horizontal ones toward -y.
+  auto gap = [&](const Expr& len, const char* why) -> csg::Cut {
+    return {x0, x1, vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - len, vert ? Expr(yc + kBlock) + len : Expr(yc + 1.0),
+            why};
+  };
+  return {gap(g, "gap g"), gap(g_f, "its hinge web (g_f) cut too, so no flap of it is left")};
+}
+
 csg::PatchSolid slab_patch(Build& b, PatchRef r) {
   const ComponentGeometry& cg = b.k.component(r.component);
   const Rect fr = b.k.flat_rect(r);
@@ -28,15 +39,15 @@ csg::PatchSolid slab_patch(Build& b, PatchRef r) {
           "]; concave fold at y = " + fmt_len(yc) + " hinged to " + patch_name(sup) +
           ", convex fold at y = " + fmt_len(cg.Y_C) + ".";
   const ComponentGeometry& sg = b.k.component(sup.component);
-  // Past the web's lip as well (g ≥ g_f covers the web), so no flap of it is left.
-  const Expr y0 = vert ? Expr(yc - 1.0) : Expr(yc - kBlock) - g, y1 = vert ? Expr(yc + kBlock) + g : Expr(yc + 1.0);
   std::vector<csg::Cut>& gaps = b.patch[r].gaps;
   if (cg.x1 - sg.x1 > kOverhangTol)
-    gaps.push_back({sg.x1, cg.x1 + 1.0, y0, y1,
-                    "overhang beyond " + patch_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, gap g"});
+    for (const auto& c : concave_end_gaps(r, cg, sg.x1, cg.x1 + 1.0))
+      gaps.push_back({c.x0, c.x1, c.y0, c.y1,
+                      "overhang beyond " + patch_name(sup) + " (x > " + fmt_len(sg.x1) + "): no hinge, " + c.why});
   if (sg.x0 - cg.x0 > kOverhangTol)
-    gaps.push_back({cg.x0 - 1.0, sg.x0, y0, y1,
-                    "overhang beyond " + patch_name(sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, gap g"});
+    for (const auto& c : concave_end_gaps(r, cg, cg.x0 - 1.0, sg.x0))
+      gaps.push_back({c.x0, c.x1, c.y0, c.y1,
+                      "overhang beyond " + patch_name(sup) + " (x < " + fmt_len(sg.x0) + "): no hinge, " + c.why});
   return s;
 }
 

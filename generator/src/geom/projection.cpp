@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <unordered_map>
 
 #include <polyclipping/clipper.hpp>
@@ -97,6 +98,72 @@ std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>&
       out.push_back(i);
   }
   return out;
+}
+
+NarrowParts narrow_parts(const std::vector<Ring>& top, double width) {
+  using namespace ClipperLib;
+  // United first: the rings may overlap (the shadows of several solids).
+  Clipper all;
+  for (const Ring& ring : top) {
+    Path pth;
+    for (const auto& q : ring)
+      pth.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
+    all.AddPath(pth, ptSubject, true);
+  }
+  Paths view;
+  all.Execute(ctUnion, view, pftNonZero, pftNonZero);
+  const double half = width / 2 * kClipperUnitsPerMm;
+  Paths shrunk, opened;
+  ClipperOffset in(4.0, 0.001 * kClipperUnitsPerMm), out(4.0, 0.001 * kClipperUnitsPerMm);
+  in.AddPaths(view, jtMiter, etClosedPolygon);
+  in.Execute(shrunk, -half);
+  out.AddPaths(shrunk, jtMiter, etClosedPolygon);
+  out.Execute(opened, half);
+  Clipper diff;
+  diff.AddPaths(view, ptSubject, true);
+  diff.AddPaths(opened, ptClip, true);
+  PolyTree lost;
+  diff.Execute(ctDifference, lost, pftNonZero, pftNonZero);
+  auto outers = [](const Paths& ps) {
+    return std::count_if(ps.begin(), ps.end(), [](const Path& q) { return Orientation(q); });
+  };
+  NarrowParts r;
+  r.bridges = outers(opened) > outers(view);
+  for (const Path& q : opened) {
+    Ring ring;
+    for (const auto& pt : q) ring.push_back({pt.X / kClipperUnitsPerMm, pt.Y / kClipperUnitsPerMm});
+    r.opened.push_back(std::move(ring));
+  }
+  const double mm2 = kClipperUnitsPerMm * kClipperUnitsPerMm;
+  // Outer rings are the tree's even-depth nodes; their children are holes.
+  std::vector<const PolyNode*> todo(lost.Childs.begin(), lost.Childs.end());
+  while (!todo.empty()) {
+    const PolyNode* n = todo.back();
+    todo.pop_back();
+    NarrowPart part;
+    part.has_holes = !n->Childs.empty();
+    double a = Area(n->Contour);
+    for (const PolyNode* h : n->Childs) {
+      a += Area(h->Contour);  // negative
+      todo.insert(todo.end(), h->Childs.begin(), h->Childs.end());
+    }
+    part.area = std::abs(a) / mm2;
+    cInt x0 = n->Contour[0].X, x1 = x0, y0 = n->Contour[0].Y, y1 = y0;
+    for (const auto& q : n->Contour) {
+      x0 = std::min(x0, q.X), x1 = std::max(x1, q.X), y0 = std::min(y0, q.Y), y1 = std::max(y1, q.Y);
+      part.ring.push_back({q.X / kClipperUnitsPerMm, q.Y / kClipperUnitsPerMm});
+    }
+    if (!Orientation(n->Contour)) std::reverse(part.ring.begin(), part.ring.end());
+    part.x0 = x0 / kClipperUnitsPerMm, part.x1 = x1 / kClipperUnitsPerMm;
+    part.y0 = y0 / kClipperUnitsPerMm, part.y1 = y1 / kClipperUnitsPerMm;
+    part.length = std::max(part.x1 - part.x0, part.y1 - part.y0);
+    r.parts.push_back(std::move(part));
+  }
+  // In order of place, whatever order Clipper's tree had.
+  std::sort(r.parts.begin(), r.parts.end(), [](const NarrowPart& p, const NarrowPart& q) {
+    return std::tie(p.x0, p.y0, p.x1, p.y1) < std::tie(q.x0, q.y0, q.x1, q.y1);
+  });
+  return r;
 }
 
 }  // namespace popup90

@@ -273,6 +273,7 @@ struct NativeEngine::State {
 
   // One question about one program: its node keys, and its modules by name.
   struct Request {
+    explicit Request(const csg::Program& p) : prog(p) {}
     const csg::Program& prog;
     csg::NodeKeys keys{prog};                                                  // finds the modules calls name
     std::unordered_map<const csg::Node*, std::pair<csg::NodeP, Entry*>> memo;  // holds the node
@@ -607,18 +608,16 @@ std::vector<Ring> NativeEngine::shadow(const csg::Program& prog, const csg::Node
   return project_up(eval(prog, n).mesh());
 }
 
-std::vector<Ring> NativeEngine::outline_holes(const csg::Program& prog, const csg::NodeP& n) {
+std::vector<Ring> NativeEngine::outline_holes(const csg::Program& prog, const csg::NodeP& n, double grow) {
   State::Request rq{prog};
   std::vector<Poly2> out;
   for (auto p : st_->outline_rings(rq, *n)) {
     if (ClipperLib::Orientation(p)) continue;
-    // Grown by 0.02 mm into the ring (which is cut anyway): another engine's offset of the same
-    // outline differs by its rounding, and must not leave a sliver of the hole uncovered.
     ClipperLib::ReversePath(p);
     ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
     off.AddPath(p, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
     ClipperLib::Paths grown;
-    off.Execute(grown, 0.02 * kClip);
+    off.Execute(grown, grow * kClip);
     for (const auto& g : grown) out.push_back(from_path(g));
   }
   return out;

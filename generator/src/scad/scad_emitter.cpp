@@ -220,6 +220,18 @@ std::string comment_text(const std::string& s) {
   return o;
 }
 
+namespace {
+// Text safe inside an OpenSCAD string literal: as comment_text, with \ and " escaped.
+std::string scad_string_text(const std::string& s) {
+  std::string o;
+  for (char c : comment_text(s)) {
+    if (c == '\\' || c == '"') o += '\\';
+    o += c;
+  }
+  return o;
+}
+}  // namespace
+
 bool is_unedited(const std::string& text) {
   const auto pos = text.find(kHashTag);
   if (pos == std::string::npos) return false;
@@ -254,6 +266,20 @@ std::string emit_scad(const csg::Program& prog, const ScadOptions& opt) {
   d.set("g_f", num(prog.defaults.g_f));
   d.set("nozzle", num(prog.defaults.nozzle));
   d.set("min_length", num(opt.min_length));
+  list ranges;
+  const ParamRanges& pr = prog.ranges;
+  for (const auto& [name, r] :
+       {std::pair<const char*, const ParamRange&>{"T", pr.T}, {"T_f", pr.T_f}, {"g", pr.g}, {"g_f", pr.g_f}}) {
+    d.set(std::string(name) + "_range", num(r.lo) + ":" + num(r.step) + ":" + num(r.hi));
+    data e;
+    e.set("name", std::string(name));
+    e.set("lo", num(r.lo));
+    e.set("hi", num(r.hi));
+    e.set("lo_why", scad_string_text(r.lo_why));
+    e.set("hi_why", scad_string_text(r.hi_why));
+    ranges.push_back(e);
+  }
+  d.set("ranges", ranges);
   d.set("has_target", opt.has_target ? data::type::bool_true : data::type::bool_false);
   d.set("standalone", opt.standalone ? data::type::bool_true : data::type::bool_false);
   d.set("library", scad_library_text());

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <polyclipping/clipper.hpp>
-
 #include "popup90/base/error.hpp"
 #include "popup90/geom/projection.hpp"
 #include "popup90/model/constraints.hpp"
@@ -98,52 +96,23 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
     r.hinges.push_back(h);
   }
 
-  // Slivers: the top view opened by the nozzle width (shrunk by half of it, grown back) loses the
-  // strips narrower than a nozzle; square and obtuse corners come back whole with mitred offsets.
-  ClipperLib::Paths top;
-  for (const Ring& ring : project_up(print)) {
-    ClipperLib::Path pth;
-    for (const auto& q : ring)
-      pth.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
-    top.push_back(pth);
-  }
-  const double half = p.nozzle / 2 * kClipperUnitsPerMm;
-  ClipperLib::Paths shrunk, opened, lost;
-  ClipperLib::ClipperOffset in(4.0, 0.001 * kClipperUnitsPerMm), out(4.0, 0.001 * kClipperUnitsPerMm);
-  in.AddPaths(top, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-  in.Execute(shrunk, -half);
-  out.AddPaths(shrunk, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-  out.Execute(opened, half);
-  ClipperLib::Clipper diff;
-  diff.AddPaths(top, ClipperLib::ptSubject, true);
-  diff.AddPaths(opened, ClipperLib::ptClip, true);
-  diff.Execute(ClipperLib::ctDifference, lost, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  const double mm2 = kClipperUnitsPerMm * kClipperUnitsPerMm;
-  // A bridge narrower than a nozzle joins parts the opening separates; a flap is a lost strip
-  // longer than five nozzles. Anything else lost is the tip of an acute corner of a trimmed
-  // outline: thinner than a nozzle at its point by nature, so counted, not refused.
-  auto outers = [](const ClipperLib::Paths& ps) {
-    return std::count_if(ps.begin(), ps.end(), [](const ClipperLib::Path& q) { return ClipperLib::Orientation(q); });
-  };
-  if (outers(opened) > outers(top))
+  // Slivers: what the top view's opening by the nozzle width loses (geom/projection.hpp).
+  const NarrowParts narrow = narrow_parts(project_up(print), p.nozzle);
+  if (narrow.bridges)
     r.problems.push_back("a bridge of material narrower than the nozzle (" + fmt_len(p.nozzle) +
                          " mm) joins parts of the print");
-  for (const auto& pth : lost) {
-    const double a = std::abs(ClipperLib::Area(pth)) / mm2;
-    if (a < 0.01) continue;  // too small for a slicer to print anything
-    ClipperLib::cInt x0 = pth[0].X, x1 = x0, y0 = pth[0].Y, y1 = y0;
-    for (const auto& q : pth)
-      x0 = std::min(x0, q.X), x1 = std::max(x1, q.X), y0 = std::min(y0, q.Y), y1 = std::max(y1, q.Y);
-    const double len = std::max(x1 - x0, y1 - y0) / kClipperUnitsPerMm;
-    if (len < 5 * p.nozzle) {
-      r.corner_tips++, r.corner_tip_area += a;
+  // A flap is a lost strip longer than five nozzles. Anything else lost is the tip of an acute
+  // corner of a trimmed outline: thinner than a nozzle at its point by nature, so counted, not refused.
+  for (const NarrowPart& n : narrow.parts) {
+    if (n.area < 0.01) continue;  // too small for a slicer to print anything
+    if (n.length < 5 * p.nozzle) {
+      r.corner_tips++, r.corner_tip_area += n.area;
       continue;
     }
-    r.sliver_area += a;
-    r.problems.push_back("a strip of material narrower than the nozzle (" + fmt_len(a) + " mm², " + fmt_len(len) +
-                         " mm long, at x [" + fmt_len(x0 / kClipperUnitsPerMm) + ", " +
-                         fmt_len(x1 / kClipperUnitsPerMm) + "], y [" + fmt_len(y0 / kClipperUnitsPerMm) + ", " +
-                         fmt_len(y1 / kClipperUnitsPerMm) + "])");
+    r.sliver_area += n.area;
+    r.problems.push_back("a strip of material narrower than the nozzle (" + fmt_len(n.area) + " mm², " +
+                         fmt_len(n.length) + " mm long, at x [" + fmt_len(n.x0) + ", " + fmt_len(n.x1) + "], y [" +
+                         fmt_len(n.y0) + ", " + fmt_len(n.y1) + "])");
   }
   return r;
 }

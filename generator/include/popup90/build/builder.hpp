@@ -30,7 +30,7 @@ struct BuildNotes {
   std::map<PatchRef, PatchNotes> patches;  // every patch of the program
   std::vector<std::string> decisions;      // fallbacks and islands, in the order taken
   struct Stats {
-    int patches = 0, trimmed = 0, fallbacks = 0, islands = 0;
+    int patches = 0, trimmed = 0, fallbacks = 0, islands = 0, strips = 0;
     double relief_volume = 0;  // mm³, at the design's print parameters
   } stats;
   const PatchNotes& of(PatchRef r) const { return patches.at(r); }

@@ -10,6 +10,7 @@
 
 #include "popup90/model/design.hpp"
 #include "popup90/model/kinematics.hpp"
+#include "popup90/model/param_ranges.hpp"
 
 namespace popup90::csg {
 
@@ -123,6 +124,7 @@ struct PatchSolid {
 struct Program {
   std::string name;
   PrintParams defaults;
+  ParamRanges ranges;  // the values it holds for, each parameter alone (the builder's decisions)
   Rect card;
   std::string target_file;      // "" for planar designs; else the cleaned target beside the .scad
   std::vector<Module> modules;  // helpers the patches call, in dependency order

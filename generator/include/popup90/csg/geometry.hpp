@@ -33,9 +33,9 @@ class Geometry {
   virtual bool pieces_meet(const Program& prog, const NodeP& n, const std::vector<size_t>& which, const Box3& box) = 0;
   // The shadow of the solid of `n` on z = 0 (geom/projection.hpp).
   virtual std::vector<Ring> shadow(const Program& prog, const NodeP& n) = 0;
-  // Holes of the 2D outline an outline_cut node cuts (after its offset by g), grown slightly into
-  // the ring: the generator fills them so no ancestor material is left floating inside.
-  virtual std::vector<Ring> outline_holes(const Program& prog, const NodeP& outline_cut) = 0;
+  // Holes of the 2D outline an outline_cut node cuts (after its offset by g), grown by `grow` mm
+  // into the ring: the generator fills them so no ancestor material is left floating inside.
+  virtual std::vector<Ring> outline_holes(const Program& prog, const NodeP& outline_cut, double grow) = 0;
 };
 
 }  // namespace popup90::csg

@@ -21,4 +21,21 @@ constexpr double kClipperUnitsPerMm = 1e6;
 std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
                                                         double y1);
 
+// What of a top view (rings as project_up gives them, of one solid or several, overlapping) is narrower than `width`:
+// the parts its morphological opening (shrunk by half the width, grown back, mitred, so square and obtuse corners come
+// back whole) loses. The builder cuts them away; the printability check measures what is left of them in a print.
+struct NarrowPart {
+  Ring ring;               // outer boundary, counter-clockwise
+  bool has_holes = false;  // encloses material the opening keeps (not cut as a polygon)
+  double area = 0;         // mm²
+  double length = 0;       // longer side of its bounding box (mm)
+  double x0, x1, y0, y1;   // its bounding box
+};
+struct NarrowParts {
+  std::vector<NarrowPart> parts;
+  std::vector<Ring> opened;  // what the opening keeps: outer rings counter-clockwise, holes clockwise
+  bool bridges = false;      // the opening falls into more pieces than the view: a narrow part joined them
+};
+NarrowParts narrow_parts(const std::vector<Ring>& top, double width);
+
 }  // namespace popup90

@@ -61,7 +61,7 @@ class NativeEngine final : public csg::Geometry {
   bool pieces_meet(const csg::Program& prog, const csg::NodeP& n, const std::vector<size_t>& which,
                    const Box3& box) override;
   std::vector<Ring> shadow(const csg::Program& prog, const csg::NodeP& n) override;
-  std::vector<Ring> outline_holes(const csg::Program& prog, const csg::NodeP& outline_cut) override;
+  std::vector<Ring> outline_holes(const csg::Program& prog, const csg::NodeP& outline_cut, double grow) override;
 
   struct State;
 

@@ -1,0 +1,147 @@
+// Step 6: no strip narrower than the nozzle (SPEC §4.6, issue 15): a strip of the print's top
+// view that a nozzle cannot trace (its opening by the nozzle width loses it: slivers along
+// trimmed edges and cut-outs, flaps) is cut out of the patches it belongs to, as the slicer
+// would drop it anyway; pieces that come loose are islands and go too.
+#include <algorithm>
+#include <cmath>
+
+#include <polyclipping/clipper.hpp>
+
+#include "build_state.hpp"
+#include "popup90/base/error.hpp"
+#include "popup90/model/constraints.hpp"
+
+namespace popup90::build {
+
+namespace {
+
+ClipperLib::Path to_path(const Ring& r) {
+  ClipperLib::Path p;
+  for (const auto& q : r)
+    p.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
+  return p;
+}
+
+// Whether the shadow `rings` and the polygon `ring` share area.
+bool overlaps(const std::vector<Ring>& rings, const Ring& ring) {
+  ClipperLib::Clipper c;
+  for (const Ring& r : rings) c.AddPath(to_path(r), ClipperLib::ptSubject, true);
+  c.AddPath(to_path(ring), ClipperLib::ptClip, true);
+  ClipperLib::Paths both;
+  c.Execute(ClipperLib::ctIntersection, both, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  double a = 0;
+  for (const auto& p : both) a += std::abs(ClipperLib::Area(p));
+  return a > 1e-4 * kClipperUnitsPerMm * kClipperUnitsPerMm;
+}
+
+ClipperLib::Paths offset(const ClipperLib::Paths& in, double d) {
+  ClipperLib::ClipperOffset off(4.0, 0.001 * kClipperUnitsPerMm);
+  off.AddPaths(in, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  ClipperLib::Paths out;
+  off.Execute(out, d * kClipperUnitsPerMm);
+  return out;
+}
+
+// The cut that removes strip `n` at every parameter value the ranges offer, as polygons without
+// holes (empty: none found). A strip moves with the parameters (where the target meets a patch at
+// a shallow angle, T moves a trimmed edge far; a wedge's tip slides along it), and a cut that
+// missed the moved strip's end would leave a loose crumb. So the cut reaches `reach` mm around the
+// strip through empty space and the strip's own kind, but stops `bite` mm inside the material the
+// nozzle can trace (`opened`), which it never crosses.
+std::vector<Ring> strip_cut(const NarrowPart& n, const ClipperLib::Paths& opened, double reach, double bite) {
+  const ClipperLib::Paths strip{to_path(n.ring)};
+  ClipperLib::Clipper c;
+  c.AddPaths(offset(strip, reach), ClipperLib::ptSubject, true);
+  c.AddPaths(offset(opened, -bite), ClipperLib::ptClip, true);
+  ClipperLib::PolyTree tree;
+  c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  std::vector<Ring> out;
+  for (const ClipperLib::PolyNode* part : tree.Childs) {
+    // Only the pieces that hold the strip; a piece around kept material is no polygon to cut.
+    ClipperLib::Clipper meet;
+    meet.AddPath(part->Contour, ClipperLib::ptSubject, true);
+    meet.AddPaths(strip, ClipperLib::ptClip, true);
+    ClipperLib::Paths both;
+    meet.Execute(ClipperLib::ctIntersection, both, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    if (both.empty()) continue;
+    if (!part->Childs.empty()) return {};
+    ClipperLib::Path q = part->Contour;
+    ClipperLib::CleanPolygon(q, 10);
+    if (q.size() < 3) continue;
+    if (!ClipperLib::Orientation(q)) ClipperLib::ReversePath(q);
+    Ring r;
+    for (const auto& pt : q) r.push_back({pt.X / kClipperUnitsPerMm, pt.Y / kClipperUnitsPerMm});
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+// Thin rectangles along every hinge's gap centre line where it is a hinge (what the printability
+// check samples): a narrow part across one may be a hinge piece a nozzle long, never cut.
+std::vector<Ring> hinge_lines(const Build& b) {
+  const PrintParams& p = b.d.print;
+  std::vector<Ring> out;
+  auto line = [&](double x0, double x1, double y) {
+    out.push_back({{x0, y - 0.01}, {x1, y - 0.01}, {x1, y + 0.01}, {x0, y + 0.01}});
+  };
+  for (const HingePiece& h : hinge_pieces(b.k, p, 0, PatchKind::vertical)) line(h.x0, h.x1, 0);
+  for (const auto& c : b.k.components()) {
+    if (c.id == 0) continue;
+    for (const HingePiece& h : hinge_pieces(b.k, p, c.id, PatchKind::vertical)) line(h.x0, h.x1, c.Y_V + p.g_f / 2);
+    for (const HingePiece& h : hinge_pieces(b.k, p, c.id, PatchKind::horizontal)) line(h.x0, h.x1, c.Y_H - p.g_f / 2);
+    line(c.x0, c.x1, c.Y_C - p.g_f / 4);
+    line(c.x0, c.x1, c.Y_C + p.g_f / 4);
+  }
+  return out;
+}
+
+}  // namespace
+
+void remove_strips(Build& b) {
+  const double nozzle = b.d.print.nozzle;
+  std::vector<std::vector<Ring>> shadows;
+  std::vector<Ring> top;
+  for (const auto& s : b.prog.patches) {
+    shadows.push_back(b.geo->shadow(b.prog, s.body));
+    top.insert(top.end(), shadows.back().begin(), shadows.back().end());
+  }
+  const NarrowParts narrow = narrow_parts(top, nozzle);
+  ClipperLib::Paths opened;
+  for (const Ring& r : narrow.opened) opened.push_back(to_path(r));
+  const std::vector<Ring> hinges = hinge_lines(b);
+  std::vector<std::vector<Ring>> cuts(b.prog.patches.size());
+  for (const NarrowPart& n : narrow.parts) {
+    // Below 0.01 mm² a slicer prints nothing of it and the printability check ignores it, but
+    // one of half that may grow past 0.01 at other parameter values; a part around kept
+    // material is no polygon to cut; a hinge is the fold check's to judge.
+    if (n.area < 0.005 || n.has_holes || overlaps(hinges, n.ring)) continue;
+    // 2 mm: how far the grid test saw a wedge's tip slide across the ranges (1 mm left crumbs).
+    // 3 mm: a wedge's tip slides along it as far as that across the ranges (1–2 mm left crumbs
+    // on the grid test's designs). 1 µm into traced material, no more: where that is just a
+    // nozzle wide, a deeper bite would leave a new strip.
+    auto cut = strip_cut(n, opened, 3.0, 0.001);
+    if (cut.empty()) continue;
+    for (size_t i = 0; i < b.prog.patches.size(); ++i)
+      if (overlaps(shadows[i], n.ring)) cuts[i].insert(cuts[i].end(), cut.begin(), cut.end());
+    b.notes.stats.strips++;
+    b.note("removed a strip narrower than the nozzle (" + fmt_len(n.area) + " mm², " + fmt_len(n.length) +
+           " mm long) at x [" + fmt_len(n.x0) + ", " + fmt_len(n.x1) + "], y [" + fmt_len(n.y0) + ", " + fmt_len(n.y1) +
+           "]");
+  }
+  for (size_t i = 0; i < b.prog.patches.size(); ++i) {
+    if (cuts[i].empty()) continue;
+    csg::PatchSolid& s = b.prog.patches[i];
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const Ring& r : cuts[i])
+      for (const auto& q : r)
+        x0 = std::min(x0, q[0]), x1 = std::max(x1, q[0]), y0 = std::min(y0, q[1]), y1 = std::max(y1, q[1]);
+    const csg::Cut band{x0 - 1, x1 + 1, y0 - 1, y1 + 1, ""};
+    s.body = csg::subtract(
+        {s.body,
+         csg::outline_cut(band, {}, b.top, "strips narrower than the nozzle (decided at the design's values), removed",
+                          cuts[i])});
+    remove_islands(b, s);
+  }
+}
+
+}  // namespace popup90::build
