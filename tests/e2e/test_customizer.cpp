@@ -39,7 +39,9 @@ std::vector<Sample> grid(const Prepared& prep) {
   std::vector<Sample> out;
   for (const auto& [name, pm] : params) {
     const auto values = slider(*pm.second);
-    CHECK_MESSAGE(values.size() >= 4, name << ": the slider offers only " << values.size() << " values");
+    // Where a constraint fails close to the design's value the range stops there (the double
+    // torus loses a base-fold hinge below g = 0.5): at least three values here.
+    CHECK_MESSAGE(values.size() >= 3, std::string(name) << ": the slider offers only " << values.size() << " values");
     for (double v : values) {
       if (std::abs(v - d.*pm.first) < 1e-9) continue;
       PrintParams p = d;

@@ -112,7 +112,9 @@ NarrowParts narrow_parts(const std::vector<Ring>& top, double width) {
   }
   Paths view;
   all.Execute(ctUnion, view, pftNonZero, pftNonZero);
-  const double half = width / 2 * kClipperUnitsPerMm;
+  // A strip exactly `width` wide is not narrower (the constraints' sliver rule allows it): the
+  // opening is 1 µm narrower, or the shrinking would erase it.
+  const double half = (width - 0.001) / 2 * kClipperUnitsPerMm;
   Paths shrunk, opened;
   ClipperOffset in(4.0, 0.001 * kClipperUnitsPerMm), out(4.0, 0.001 * kClipperUnitsPerMm);
   in.AddPaths(view, jtMiter, etClosedPolygon);
