@@ -43,7 +43,7 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "files.signals|files: SIGTERM*" "files.reproducible|files: outputs are the same bytes*" "limits.components|limits: 500 components*" "limits.triangles|limits: a target of a million*"
              "tutorial|design loop: the README tutorial*" "watch|design loop: watch*"
              "customizer.bunny|customizer: the bunny*" "customizer.torus|customizer: the torus*" "customizer.double_torus|customizer: the double torus*"
-             "customizer.tower|customizer: the tower*" "customizer.reference|customizer: the authors'*" "customizer.openscad|customizer: openscad*"
+             "customizer.tower|customizer: the tower*" "customizer.reference|customizer: the authors'*" "customizer.openscad|customizer: openscad*" "customizer.cli|customizer: popup90 verify*"
              "tune.plate|tune: the calibration plate*" "tune.refused|tune: a calibration plate that*" "tune.profiles|tune: a profile*")
   string(REPLACE "|" ";" pair ${pair})
   list(GET pair 0 name)

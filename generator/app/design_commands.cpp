@@ -20,7 +20,7 @@ struct DesignArgs {
   double theta = 90, timeout = kDefaultToolTimeout;
   int steps = 91, frames = 0;
   bool force = false, standalone = false, allow_invalid = false, quiet = false;
-  bool slice = false, verify = false, previews = false;
+  bool slice = false, verify = false, previews = false, ranges = false;
 };
 
 int report_violations(const Prepared& p, bool allow_invalid) {
@@ -95,7 +95,27 @@ int verify_command(const DesignArgs& a) {
     if (h.pieces) shortest = std::min(shortest, h.shortest);
   std::printf("%s: printability: %zu hinge gaps measured, shortest web piece %.2f mm; %s\n", a.design.c_str(),
               vr.print.hinges.size(), shortest, vr.print.ok() ? "printable" : "NOT printable");
-  if (vr.ok()) return 0;
+  bool ranges_ok = true;
+  if (a.ranges) {
+    // The Customizer's promise (issue 15): the file holds at every value its sliders offer.
+    const auto samples = verify_ranges(p, &progress);
+    for (const RangeSample& s : samples) {
+      const bool one = s.mesh.closed_manifold() && s.mesh.components == 1;
+      std::printf("%s: at %s: %s; %s\n", a.design.c_str(), s.what.c_str(),
+                  one ? "one closed manifold piece" : s.mesh.summary().c_str(),
+                  s.print.ok() ? "printable" : s.print.problems.front().c_str());
+      ranges_ok &= one && s.print.ok();
+    }
+    std::printf(
+        "%s: the .scad's Customizer ranges (T %s to %s, T_f %s to %s, g %s to %s, g_f %s to %s): %zu values "
+        "rendered natively, %s\n",
+        a.design.c_str(), fmt_len(p.program.ranges.T.lo).c_str(), fmt_len(p.program.ranges.T.hi).c_str(),
+        fmt_len(p.program.ranges.T_f.lo).c_str(), fmt_len(p.program.ranges.T_f.hi).c_str(),
+        fmt_len(p.program.ranges.g.lo).c_str(), fmt_len(p.program.ranges.g.hi).c_str(),
+        fmt_len(p.program.ranges.g_f.lo).c_str(), fmt_len(p.program.ranges.g_f.hi).c_str(), samples.size(),
+        ranges_ok ? "all printable" : "NOT all printable");
+  }
+  if (vr.ok() && ranges_ok) return 0;
   if (!fc.ok())
     std::fprintf(stderr, "popup90: %zu pair%s of bodies interfere while folding\n", fc.interferences.size(),
                  fc.interferences.size() == 1 ? "" : "s");
@@ -184,6 +204,9 @@ void add_design_commands(CLI::App& app, Command& chosen) {
   ver->add_option("--steps", a->steps, "opening angles from 180 to 90 degrees (plus bisections near contacts)")
       ->check(between(2, 100000));
   ver->add_flag("--allow-invalid", a->allow_invalid, "go on even when constraints are violated");
+  ver->add_flag("--ranges", a->ranges,
+                "also render natively every value the .scad's Customizer sliders offer (one parameter at a time, and "
+                "their ends together) and check each print (exit 1 if one is not printable)");
   on_run(ver, chosen, [a] { return verify_command(*a); });
 
   // generate and render both turn a design into files.

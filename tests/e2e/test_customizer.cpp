@@ -1,7 +1,8 @@
 // The generated .scad holds at every Customizer value it offers (issue 15, item 0): the program
 // popup90 decided at the design's values, evaluated at each value its sliders reach (one parameter
-// at a time) and at a few combinations, is one closed manifold print on the bed whose hinges are
-// T_f webs at least a nozzle long; openscad renders it so; outside the ranges an assert stops it.
+// at a time) and at a few combinations (verify_ranges, `popup90 verify --ranges`), is one closed
+// manifold print on the bed whose hinges are T_f webs at least a nozzle long; openscad renders it
+// so; outside the ranges an assert stops it.
 #include <doctest/doctest.h>
 
 #include "checks.hpp"
@@ -15,70 +16,27 @@ namespace {
 
 using namespace popup90::test;
 
-struct Sample {
-  std::string what;  // "T = 1.8"
-  PrintParams p;
-};
-
-std::vector<double> slider(const ParamRange& r) {
-  std::vector<double> v;
-  for (int i = 0; r.lo + i * r.step <= r.hi + 1e-9; ++i) v.push_back(std::round((r.lo + i * r.step) * 1e6) / 1e6);
-  return v;
-}
-
-// Every slider value but the design's, one parameter at a time, then every parameter at its low
-// end, at its high end, and crossed (thin and loose: T and T_f low, g and g_f high; and back).
-std::vector<Sample> grid(const Prepared& prep) {
-  const PrintParams& d = prep.design.print;
-  const ParamRanges& r = prep.program.ranges;
-  const std::pair<const char*, std::pair<double PrintParams::*, const ParamRange*>> params[] = {
-      {"T", {&PrintParams::T, &r.T}},
-      {"T_f", {&PrintParams::T_f, &r.T_f}},
-      {"g", {&PrintParams::g, &r.g}},
-      {"g_f", {&PrintParams::g_f, &r.g_f}}};
-  std::vector<Sample> out;
-  for (const auto& [name, pm] : params) {
-    const auto values = slider(*pm.second);
-    // Where a constraint fails close to the design's value the range stops there (the double
-    // torus loses a base-fold hinge below g = 0.5): at least three values here.
-    CHECK_MESSAGE(values.size() >= 3, std::string(name) << ": the slider offers only " << values.size() << " values");
-    for (double v : values) {
-      if (std::abs(v - d.*pm.first) < 1e-9) continue;
-      PrintParams p = d;
-      p.*pm.first = v;
-      out.push_back({std::string(name) + " = " + fmt_len(v), p});
-    }
-  }
-  PrintParams lo = d, hi = d, thin = d, thick = d;
-  lo.T = r.T.lo, lo.T_f = r.T_f.lo, lo.g = r.g.lo, lo.g_f = r.g_f.lo;
-  hi.T = r.T.hi, hi.T_f = r.T_f.hi, hi.g = r.g.hi, hi.g_f = r.g_f.hi;
-  thin.T = r.T.lo, thin.T_f = r.T_f.lo, thin.g = r.g.hi, thin.g_f = r.g_f.hi;
-  thick.T = r.T.hi, thick.T_f = r.T_f.hi, thick.g = r.g.lo, thick.g_f = r.g_f.lo;
-  out.push_back({"every parameter at its low end", lo});
-  out.push_back({"every parameter at its high end", hi});
-  out.push_back({"T, T_f low; g, g_f high", thin});
-  out.push_back({"T, T_f high; g, g_f low", thick});
-  return out;
-}
-
 // Decided once, at the design's values; rendered natively at every sample.
 void check_grid(const std::string& design) {
   const Prepared prep = prepare(design);
   REQUIRE(prep.target);
-  const auto samples = grid(prep);
+  const ParamRanges& r = prep.program.ranges;
+  // Where a constraint fails close to the design's value the range stops there (the double
+  // torus loses a base-fold hinge below g = 0.5): at least three values here.
+  for (const ParamRange* range : {&r.T, &r.T_f, &r.g, &r.g_f})
+    CHECK(std::round((range->hi - range->lo) / range->step) + 1 >= 3);
+  const auto samples = verify_ranges(prep);
+  CHECK(samples.size() >= 4 + 2 * 4);
   int strips = 0;
-  for (const Sample& s : samples) {
+  for (const RangeSample& s : samples) {
     CAPTURE(s.what);
-    NativeEngine engine(s.p, &*prep.target);
-    const Mesh m = as_stored(engine.print(prep.program));
-    const MeshReport r = analyze(m);
-    CHECK_MESSAGE(r.closed_manifold(), r.summary());
-    CHECK(r.components == 1);
-    CHECK(std::abs(r.bbox.min.z) < 1e-5);
-    const Printability pr = check_printability(prep.kin, s.p, m);
-    for (const std::string& problem : pr.problems) {
-      // Strips narrower than the nozzle are the builder's to remove (issue 15, item 3: not done);
-      // they are counted here, the rest (pieces, hinge webs, bridges, bed) must hold.
+    CHECK_MESSAGE(s.mesh.closed_manifold(), s.mesh.summary());
+    CHECK(s.mesh.components == 1);
+    CHECK(std::abs(s.mesh.bbox.min.z) < 1e-5);
+    for (const std::string& problem : s.print.problems) {
+      // Strips narrower than the nozzle: the builder cuts those of the design's values
+      // (build/strips.cpp); some appear only at other values (issue 15, item 0: not yet), so
+      // they are counted here. The rest (pieces, hinge webs, bridges, bed) must hold.
       if (problem.rfind("a strip of material narrower than the nozzle", 0) == 0) {
         ++strips;
         MESSAGE(prep.design.name << " at " << s.what << ": " << problem);
@@ -157,4 +115,14 @@ TEST_CASE("customizer: openscad renders the bunny's .scad in one piece off its d
   CHECK(bad.exit_code != 0);
   CHECK_MESSAGE(bad.log.find("g = 0.7 is above 0.6") != std::string::npos, bad.log);
   CHECK(!fs::exists(out / "bad.stl"));
+}
+
+// The same check from the command line, on a planar design (every length an expression: its
+// sliders run their whole length, up to where a constraint fails).
+TEST_CASE("customizer: popup90 verify --ranges renders every slider value of a planar design") {
+  const Cmd c = run(std::string(POPUP90_BIN) + " verify " + example("single") + " --ranges");
+  INFO(c.out);
+  CHECK(c.rc == 0);
+  CHECK(c.out.find("single.popup.json: at T = 5.0: one closed manifold piece; printable") != std::string::npos);
+  CHECK(c.out.find("values rendered natively, all printable") != std::string::npos);
 }

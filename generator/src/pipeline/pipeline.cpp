@@ -105,6 +105,49 @@ Verification verify(const Prepared& p, const FoldCheckOptions& o) {
   return v;
 }
 
+std::vector<RangeSample> verify_ranges(const Prepared& p, Progress* progress) {
+  Progress& pr = or_silent(progress);
+  const PrintParams& d = p.design.print;
+  const ParamRanges& r = p.program.ranges;
+  const std::pair<const char*, std::pair<double PrintParams::*, const ParamRange*>> params[] = {
+      {"T", {&PrintParams::T, &r.T}},
+      {"T_f", {&PrintParams::T_f, &r.T_f}},
+      {"g", {&PrintParams::g, &r.g}},
+      {"g_f", {&PrintParams::g_f, &r.g_f}}};
+  std::vector<RangeSample> out;
+  for (const auto& [name, pm] : params) {
+    const ParamRange& range = *pm.second;
+    for (int i = 0; range.lo + i * range.step <= range.hi + 1e-9; ++i) {
+      const double v = std::round((range.lo + i * range.step) * 1e6) / 1e6;
+      if (std::abs(v - d.*pm.first) < 1e-9) continue;
+      RangeSample s{std::string(name) + " = " + fmt_len(v), d, {}, {}};
+      s.params.*pm.first = v;
+      out.push_back(s);
+    }
+  }
+  auto ends = [&](const char* what, bool T_lo, bool g_lo) {
+    RangeSample s{what, d, {}, {}};
+    s.params.T = T_lo ? r.T.lo : r.T.hi, s.params.T_f = T_lo ? r.T_f.lo : r.T_f.hi;
+    s.params.g = g_lo ? r.g.lo : r.g.hi, s.params.g_f = g_lo ? r.g_f.lo : r.g_f.hi;
+    out.push_back(s);
+  };
+  ends("every parameter at its low end", true, true);
+  ends("every parameter at its high end", false, false);
+  ends("T, T_f low; g, g_f high", true, false);
+  ends("T, T_f high; g, g_f low", false, true);
+  const Mesh* target = p.target ? &*p.target : nullptr;
+  for (size_t i = 0; i < out.size(); ++i) {
+    RangeSample& s = out[i];
+    pr.status("the .scad at " + s.what, i, out.size());
+    NativeEngine engine(s.params, target);  // the decided program, evaluated at other values
+    const Mesh print = as_stored(engine.print(p.program));
+    s.mesh = analyze(print);
+    s.print = check_printability(p.kin, s.params, print);
+  }
+  pr.finish();
+  return out;
+}
+
 void build(Prepared& p, Progress* progress, std::shared_ptr<NativeEngine> reuse) {
   Progress& pr = or_silent(progress);
   const Mesh* target = p.target ? &*p.target : nullptr;

@@ -118,6 +118,18 @@ void check_options(const RenderOptions& o);
 FoldCheck fold_check(const Prepared& p, const FoldCheckOptions& o = {});
 Verification verify(const Prepared& p, const FoldCheckOptions& o = {});
 
+// `popup90 verify --ranges`: the program decided at the design's values (p.program), rendered
+// natively at every value the .scad's Customizer sliders offer (p.program.ranges), one parameter
+// at a time, and with every parameter at its low end, at its high end, and crossed (T, T_f low
+// with g, g_f high; and back): what a maker gets from `openscad -D ...` on the generated file.
+struct RangeSample {
+  std::string what;  // "T = 1.8", "every parameter at its low end"
+  PrintParams params;
+  MeshReport mesh;  // the stored print
+  Printability print;
+};
+std::vector<RangeSample> verify_ranges(const Prepared& p, Progress* progress = nullptr);
+
 // Parses "NAME=VALUE" -D definitions: print parameters go to `overrides`, all are passed on.
 void parse_define(const std::string& def, std::map<std::string, double>& overrides);
 
