@@ -23,8 +23,7 @@ void check_grid(const std::string& design) {
   const ParamRanges& r = prep.program.ranges;
   // Where a constraint fails close to the design's value the range stops there (the double
   // torus loses a base-fold hinge below g = 0.5): at least three values here.
-  for (const ParamRange* range : {&r.T, &r.T_f, &r.g, &r.g_f})
-    CHECK(std::round((range->hi - range->lo) / range->step) + 1 >= 3);
+  for (const ParamRange* range : {&r.T, &r.T_f, &r.g, &r.g_f}) CHECK(range->values().size() >= 3);
   const auto samples = verify_ranges(prep);
   CHECK(samples.size() >= 4 + 2 * 4);
   int strips = 0;

@@ -66,10 +66,7 @@ void merge_sweeps(Build& b);                              // trim.cpp: trimming 
 void fall_back_split(Build& b);                           // islands.cpp: trimmed patches split by cut-outs
 void assemble(Build& b, csg::PatchSolid& s, bool final);  // cutouts.cpp: body = slab − cuts − cut-outs
 void remove_islands(Build& b, csg::PatchSolid& s);        // islands.cpp: pieces off the concave hinge
-// How far an island's or a strip's edges may move across the parameter ranges (mm): as far as g
-// shrinks, plus 0.1 for T and g_f.
-double island_drift(const Build& b);
-void remove_strips(Build& b);  // strips.cpp: what no nozzle traces
+void remove_strips(Build& b);                             // strips.cpp: what no nozzle traces
 
 // The cuts that free the concave end of patch r over x [x0, x1] where nothing is hinged to it: a
 // gap g through the slab, and past the end of its hinge web (g_f long) when g_f > g.

@@ -54,8 +54,6 @@ void fall_back_split(Build& b) {
   }
 }
 
-double island_drift(const Build& b) { return b.d.print.g - b.prog.ranges.g.lo + 0.1; }
-
 void remove_islands(Build& b, csg::PatchSolid& s) {
   const auto pieces = b.geo->pieces(b.prog, s.body);
   if (pieces.size() <= 1) return;
@@ -83,7 +81,7 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
   // around it narrow and it grows as much; T and g_f move its edges a little too. So its box
   // reaches below any slab (where the island is slab) and as far past it as the hinged part leaves
   // room for, with as much again to spare for the hinged part moving toward it.
-  const double drift = island_drift(b);
+  const double drift = b.d.print.g - b.prog.ranges.g.lo + 0.1;  // how far its edges may move (mm)
   for (const Box3& box : islands) {
     std::optional<Box3> cut;
     for (const double m : {2 * drift, drift, 0.0}) {

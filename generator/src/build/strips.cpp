@@ -76,22 +76,13 @@ std::vector<Ring> strip_cut(const NarrowPart& n, const ClipperLib::Paths& opened
   return out;
 }
 
-// Thin rectangles along every hinge's gap centre line where it is a hinge (what the printability
+// Thin rectangles along every hinge gap's centre line where it is a hinge (what the printability
 // check samples): a narrow part across one may be a hinge piece a nozzle long, never cut.
 std::vector<Ring> hinge_lines(const Build& b) {
-  const PrintParams& p = b.d.print;
   std::vector<Ring> out;
-  auto line = [&](double x0, double x1, double y) {
-    out.push_back({{x0, y - 0.01}, {x1, y - 0.01}, {x1, y + 0.01}, {x0, y + 0.01}});
-  };
-  for (const HingePiece& h : hinge_pieces(b.k, p, 0, PatchKind::vertical)) line(h.x0, h.x1, 0);
-  for (const auto& c : b.k.components()) {
-    if (c.id == 0) continue;
-    for (const HingePiece& h : hinge_pieces(b.k, p, c.id, PatchKind::vertical)) line(h.x0, h.x1, c.Y_V + p.g_f / 2);
-    for (const HingePiece& h : hinge_pieces(b.k, p, c.id, PatchKind::horizontal)) line(h.x0, h.x1, c.Y_H - p.g_f / 2);
-    line(c.x0, c.x1, c.Y_C - p.g_f / 4);
-    line(c.x0, c.x1, c.Y_C + p.g_f / 4);
-  }
+  for (const HingeGap& g : hinge_gaps(b.k, b.d.print))
+    for (const HingePiece& h : g.pieces)
+      out.push_back({{h.x0, g.y - 0.01}, {h.x1, g.y - 0.01}, {h.x1, g.y + 0.01}, {h.x0, g.y + 0.01}});
   return out;
 }
 
@@ -115,7 +106,6 @@ void remove_strips(Build& b) {
     // one of half that may grow past 0.01 at other parameter values; a part around kept
     // material is no polygon to cut; a hinge is the fold check's to judge.
     if (n.area < 0.005 || n.has_holes || overlaps(hinges, n.ring)) continue;
-    // 2 mm: how far the grid test saw a wedge's tip slide across the ranges (1 mm left crumbs).
     // 3 mm: a wedge's tip slides along it as far as that across the ranges (1–2 mm left crumbs
     // on the grid test's designs). 1 µm into traced material, no more: where that is just a
     // nozzle wide, a deeper bite would leave a new strip.

@@ -59,6 +59,12 @@ ParamRange walk(const Design& d, const char* name, double PrintParams::*m, doubl
 
 }  // namespace
 
+std::vector<double> ParamRange::values() const {
+  std::vector<double> v;
+  for (int i = 0; lo + i * step <= hi + 1e-9; ++i) v.push_back(on_grid(lo + i * step));
+  return v;
+}
+
 ParamRanges param_ranges(const Design& d, bool has_target) {
   const PrintParams& p = d.print;
   ParamRanges r;

@@ -116,9 +116,7 @@ std::vector<RangeSample> verify_ranges(const Prepared& p, Progress* progress) {
       {"g_f", {&PrintParams::g_f, &r.g_f}}};
   std::vector<RangeSample> out;
   for (const auto& [name, pm] : params) {
-    const ParamRange& range = *pm.second;
-    for (int i = 0; range.lo + i * range.step <= range.hi + 1e-9; ++i) {
-      const double v = std::round((range.lo + i * range.step) * 1e6) / 1e6;
+    for (const double v : pm.second->values()) {
       if (std::abs(v - d.*pm.first) < 1e-9) continue;
       RangeSample s{std::string(name) + " = " + fmt_len(v), d, {}, {}};
       s.params.*pm.first = v;

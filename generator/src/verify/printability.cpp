@@ -9,35 +9,6 @@
 
 namespace popup90 {
 
-namespace {
-
-struct Gap {
-  std::string name;
-  std::vector<HingePiece> pieces;  // where the fold is a hinge (between the cut-outs of the children on it)
-  double y;                        // flat y' of the gap's centre line
-};
-
-// The hinge gaps the webs span, with the flat y' of each gap's centre line.
-std::vector<Gap> gaps_of(const Kinematics& k, const PrintParams& p) {
-  std::vector<Gap> out;
-  out.push_back({"the base fold", hinge_pieces(k, p, 0, PatchKind::vertical), 0});
-  for (const auto& c : k.components()) {
-    if (c.id == 0) continue;
-    const std::string id = "component " + std::to_string(c.id);
-    const std::vector<HingePiece> whole{{c.x0, c.x1}};
-    // Vertical patches run toward +y' from their concave fold, horizontal ones toward −y'.
-    out.push_back({"the concave fold of the vertical patch of " + id, hinge_pieces(k, p, c.id, PatchKind::vertical),
-                   c.Y_V + p.g_f / 2});
-    out.push_back({"the concave fold of the horizontal patch of " + id, hinge_pieces(k, p, c.id, PatchKind::horizontal),
-                   c.Y_H - p.g_f / 2});
-    out.push_back({"the convex fold of " + id + " (vertical side)", whole, c.Y_C - p.g_f / 4});
-    out.push_back({"the convex fold of " + id + " (horizontal side)", whole, c.Y_C + p.g_f / 4});
-  }
-  return out;
-}
-
-}  // namespace
-
 Printability check_printability(const Kinematics& k, const PrintParams& p, const Mesh& print) {
   Printability r;
   const MeshReport mr = analyze(print);
@@ -52,7 +23,7 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
   // Hinge webs: along each gap's centre line the material must be nothing (a cut) or exactly the
   // web, T_f thick at the top of the print; runs of web are the hinge pieces.
   const double step = 0.05, tol = 1e-3;
-  for (const Gap& g : gaps_of(k, p)) {
+  for (const HingeGap& g : hinge_gaps(k, p)) {
     HingeMeasure h;
     h.name = g.name;
     h.y = g.y;

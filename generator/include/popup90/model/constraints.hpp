@@ -26,6 +26,15 @@ struct HingePiece {
 // Hinge pieces of fold `which` (vertical / horizontal; base fold for id 0) of component `id`.
 std::vector<HingePiece> hinge_pieces(const Kinematics& k, const PrintParams& p, int id, PatchKind which);
 
+// A hinge gap of the flat print, which a T_f web spans: the base fold, each component's two concave
+// folds (on the child side) and both sides of its convex fold.
+struct HingeGap {
+  std::string name;                // "the concave fold of the vertical patch of component 3"
+  std::vector<HingePiece> pieces;  // where the fold is a hinge (between the cut-outs of the children on it)
+  double y = 0;                    // flat y' of the gap's centre line
+};
+std::vector<HingeGap> hinge_gaps(const Kinematics& k, const PrintParams& p);
+
 std::vector<Violation> check_constraints(const Design& d, const Kinematics& k);
 
 // The violations as lines "FILE: component 7: minimum height: ...", at most `max` of them and then

@@ -2,6 +2,7 @@
 // assert stops a render outside them), each changed alone from the design's value.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "popup90/model/design.hpp"
 #include "popup90/model/kinematics.hpp"
@@ -9,8 +10,9 @@
 namespace popup90 {
 
 struct ParamRange {
-  double lo = 0, step = 0, hi = 0;  // the slider: lo, lo + step, ..., hi (the design's value among them)
-  std::string lo_why, hi_why;       // why the range stops there, for the assert's message
+  double lo = 0, step = 0, hi = 0;     // the slider: lo, lo + step, ..., hi (the design's value among them)
+  std::string lo_why, hi_why;          // why the range stops there, for the assert's message
+  std::vector<double> values() const;  // lo, lo + step, ..., hi (on a 1e-6 mm grid)
 };
 
 struct ParamRanges {
