@@ -121,4 +121,44 @@ inline void check_hinges(const Mesh& m, const Prepared& prep, const PrintParams&
   }
 }
 
+// The shell block that follows the tutorial marker in README.md.
+inline std::string tutorial_script() {
+  const std::string readme = read_text_file(std::string(POPUP90_SOURCE_DIR) + "/README.md");
+  const auto mark = readme.find("<!-- tutorial:");
+  REQUIRE(mark != std::string::npos);
+  const auto start = readme.find("```sh\n", mark);
+  REQUIRE(start != std::string::npos);
+  const auto end = readme.find("\n```", start + 6);
+  REQUIRE(end != std::string::npos);
+  return readme.substr(start + 6, end - start - 6) + "\n";
+}
+
+// A scratch folder that looks like the repository to the README's commands.
+inline std::filesystem::path scratch(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::absolute(name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_directory_symlink(std::filesystem::path(POPUP90_SOURCE_DIR) / "examples", dir / "examples");
+  std::filesystem::create_directory_symlink(std::filesystem::path(POPUP90_BIN).parent_path().parent_path(),
+                                            dir / "build");
+  return dir;
+}
+
+// The authors' bunny layout as a design in FOLDER ("": their data is not in ../shared).
+inline std::string reference_bunny(const std::string& folder) {
+  const std::string shared = POPUP90_SHARED_DIR;
+  const std::string layout = shared + "/data/reference/bunny_layout.txt";
+  if (!std::filesystem::exists(layout)) return "";
+  const std::filesystem::path out = std::filesystem::absolute(folder);
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const std::string design = (out / "bunny.popup.json").string();
+  const Cmd imp = run(std::string(POPUP90_BIN) + " import-layout " + layout +
+                      " --base 100,73.483635,44.757919 --scale 10 --up y --target " + shared +
+                      "/data/reference/bunny.stl -o " + design);
+  INFO(imp.out);
+  REQUIRE(imp.rc == 0);
+  return design;
+}
+
 }  // namespace popup90::test

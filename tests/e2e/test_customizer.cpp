@@ -49,22 +49,6 @@ void check_grid(const std::string& design) {
                            << "each; " << strips << " with a strip narrower than the nozzle");
 }
 
-std::string reference_bunny() {
-  const std::string shared = POPUP90_SHARED_DIR;
-  const std::string layout = shared + "/data/reference/bunny_layout.txt";
-  if (!fs::exists(layout)) return "";
-  const fs::path out = fs::absolute("customizer_reference");
-  fs::remove_all(out);
-  fs::create_directories(out);
-  const std::string design = (out / "bunny.popup.json").string();
-  const Cmd imp = run(std::string(POPUP90_BIN) + " import-layout " + layout +
-                      " --base 100,73.483635,44.757919 --scale 10 --up y --target " + shared +
-                      "/data/reference/bunny.stl -o " + design);
-  INFO(imp.out);
-  REQUIRE(imp.rc == 0);
-  return design;
-}
-
 }  // namespace
 
 TEST_CASE("customizer: the bunny holds at every slider value") { check_grid(example("bunny")); }
@@ -73,7 +57,7 @@ TEST_CASE("customizer: the double torus holds at every slider value") { check_gr
 TEST_CASE("customizer: the tower holds at every slider value") { check_grid(example("tower")); }
 
 TEST_CASE("customizer: the authors' bunny layout holds at every slider value") {
-  const std::string design = reference_bunny();
+  const std::string design = reference_bunny("customizer_reference");
   if (design.empty()) {
     MESSAGE("SKIPPED: the prototype's reference data is not at " << POPUP90_SHARED_DIR << "/data/reference");
     return;

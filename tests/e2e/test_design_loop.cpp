@@ -24,28 +24,6 @@ bool wait_for(const std::function<bool()>& ok, double seconds) {
   return ok();
 }
 
-// The shell block that follows the tutorial marker in README.md.
-std::string tutorial_script() {
-  const std::string readme = read_text_file(std::string(POPUP90_SOURCE_DIR) + "/README.md");
-  const auto mark = readme.find("<!-- tutorial:");
-  REQUIRE(mark != std::string::npos);
-  const auto start = readme.find("```sh\n", mark);
-  REQUIRE(start != std::string::npos);
-  const auto end = readme.find("\n```", start + 6);
-  REQUIRE(end != std::string::npos);
-  return readme.substr(start + 6, end - start - 6) + "\n";
-}
-
-// A scratch folder that looks like the repository to the README's commands.
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::absolute(name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::create_directory_symlink(fs::path(POPUP90_SOURCE_DIR) / "examples", dir / "examples");
-  fs::create_directory_symlink(fs::path(POPUP90_BIN).parent_path().parent_path(), dir / "build");
-  return dir;
-}
-
 const std::string bin = POPUP90_BIN;
 
 }  // namespace

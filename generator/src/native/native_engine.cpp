@@ -678,7 +678,8 @@ Mesh NativeEngine::print(const csg::Program& prog, const std::function<void(size
     if (progress) progress(i, n);
     if (i + 1 < n && patches[i + 1].ref.component == patches[i].ref.component) {
       parts.push_back(st_->component_body(rq, patches[i], patches[i + 1]));
-      if (progress) progress(++i, n);
+      ++i;  // both patches are in that body
+      if (progress) progress(i, n);
     } else {
       parts.push_back(st_->eval(rq, patches[i].body).impl().m);
     }

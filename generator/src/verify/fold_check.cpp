@@ -135,15 +135,27 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
         skip[v] = !axes.empty() && in_zone(world.apply(from.pts[v]));
         moved[v] = pt(rel.apply(from.pts[v]));
       }
+      // Only what comes within `near` of `to`'s box can be nearer than `near` or cross it: the
+      // tree is not asked about the rest (most of a body, at most poses).
+      const Box3 reach{to.box.min - Vec3(o.near), to.box.max + Vec3(o.near)};
+      auto inside = [&](const K::Point_3& q) {
+        return q.x() >= reach.min.x && q.x() <= reach.max.x && q.y() >= reach.min.y && q.y() <= reach.max.y &&
+               q.z() >= reach.min.z && q.z() <= reach.max.z;
+      };
       for (size_t v = 0; v < from.pts.size(); ++v) {
-        if (skip[v] || m.crossing) continue;
+        if (skip[v] || m.crossing || !inside(moved[v])) continue;
         const double d = std::sqrt(to.tree->squared_distance(moved[v]));
         if (d < m.clearance) m.clearance = d, m.where = world.apply(from.pts[v]);
       }
       if (m.crossing) return;
       for (const auto& [u, w] : from.edges) {
         if (skip[u] || skip[w]) continue;
-        const K::Segment_3 s(moved[u], moved[w]);
+        const K::Point_3 &a = moved[u], &b = moved[w];
+        if (std::max(a.x(), b.x()) < to.box.min.x || std::min(a.x(), b.x()) > to.box.max.x ||
+            std::max(a.y(), b.y()) < to.box.min.y || std::min(a.y(), b.y()) > to.box.max.y ||
+            std::max(a.z(), b.z()) < to.box.min.z || std::min(a.z(), b.z()) > to.box.max.z)
+          continue;  // misses `to`'s box, so its faces
+        const K::Segment_3 s(a, b);
         // An edge whose ends round to one point (CGAL's segment-triangle test asserts on it): its
         // end is measured as a vertex above.
         if (s.is_degenerate() || !to.tree->do_intersect(s)) continue;
@@ -172,6 +184,7 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
     one_way(A, i, B, j);
     one_way(B, j, A, i);
     if (m.crossing) m.clearance = 0;
+    if (std::isinf(m.clearance)) return std::nullopt;  // no point within `near`: not measured
     return m;
   };
 

@@ -76,6 +76,10 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
   // corner of a trimmed outline: thinner than a nozzle at its point by nature, so counted, not refused.
   for (const NarrowPart& n : narrow.parts) {
     if (n.area < 0.01) continue;  // too small for a slicer to print anything
+    // Thinner than 20 µm on average: the STL's float coordinates (half a float step is 4 µm at
+    // 50 mm, 8 µm at 100 mm) tilt a steep trimmed wall out by that much, and the top view grows
+    // a skin of it along the wall that the exact print does not have and no slicer prints.
+    if (n.area < 0.02 * n.length) continue;
     if (n.length < 5 * p.nozzle) {
       r.corner_tips++, r.corner_tip_area += n.area;
       continue;
