@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """popup90 benchmark: wall time, peak memory and output triangles per engine, and `generate` alone.
 
-Usage: python3 bench/run.py [--timeout SECONDS] [--repeat N]   (from the repository, after scripts/build.sh)
+Usage: python3 bench/run.py [--timeout SECONDS] [--repeat N] [--only TEXT]   (after scripts/build.sh)
 Designs: the prototype's bunny (../shared, skipped when absent), Debian libcgal-demo's bunny00.off
-(75k triangles, 10 components), a synthetic design of 32 components over npm's bunny, and 500 planar
-components (the limits of issue 6; native only).
-Writes bench/RESULTS.md.
+(75k triangles, 10 components), a synthetic design of 32 components over npm's bunny, 500 planar
+components (the limits of issue 6; native only), and fine targets of 300k and 1M triangles
+(issue 15, item 4: bench/fine_meshes.py; init --size 90, one component; native only).
+Writes bench/RESULTS.md: its table (with --only, the rows of the designs whose title holds TEXT
+replace or join the table's), keeping the sections that follow the table.
 """
 import argparse, json, os, platform, re, signal, statistics, subprocess, sys, tarfile, time
 
@@ -78,13 +80,26 @@ def designs():
     with open(mp, "w") as f:
         json.dump(many, f, indent=1)
     out.append(("limits: 500 planar components", mp))
+    # Fine targets (issue 15, item 4): simplified when read; init and one component, as a new user would.
+    fine = [("fine: bunny00 Loop-refined (301,632 triangles, 1 component)", "bunny300k", ["loop", b00], ["--up", "y"]),
+            ("fine: rippled torus (1,000,000 triangles, 1 component)", "torus1m", ["torus", "1000000"], [])]
+    for title, name, make, init in fine:
+        stl = os.path.join(WORK, name + ".stl")
+        if not os.path.exists(stl):
+            subprocess.run([sys.executable, os.path.join(ROOT, "bench", "fine_meshes.py")] + make + [stl], check=True)
+        d = os.path.join(WORK, name + ".popup.json")
+        subprocess.run([POPUP, "init", "--target", stl, "--size", "90", "-o", d, "--force"] + init, check=True,
+                       capture_output=True)
+        subprocess.run([POPUP, "add", d, "--on", "base"], check=True, capture_output=True)
+        out.append((title, d))
     return out
 
 
 # Issue 4's targets on a 2-core machine (design title prefix, engine) -> seconds.
 TARGETS = {("prototype bunny", "native"): 1.0, ("prototype bunny", "wasm"): 5.0, ("prototype bunny", "openscad"): 60.0,
            ("prototype bunny", "generate"): 0.2, ("libcgal-demo bunny00", "native"): 5.0,
-           ("libcgal-demo bunny00", "generate"): 1.5, ("prototype bunny", "watch update after one resize"): 0.15}
+           ("libcgal-demo bunny00", "generate"): 1.5, ("prototype bunny", "watch update after one resize"): 0.15,
+           ("fine:", "native"): 60.0}
 
 
 def target_of(title, engine):
@@ -131,9 +146,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--timeout", type=float, default=600)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--only", default="", help="run only the designs whose title holds this text")
     a = ap.parse_args()
     rows = []
     for title, design in designs():
+        if a.only not in title:
+            continue
         chk = subprocess.run([POPUP, "check", design], capture_output=True, text=True)
         if chk.returncode != 0:
             sys.exit(f"bench: {design} does not pass its constraints:\n{chk.stderr}")
@@ -141,11 +159,12 @@ def main():
         gen = [run([POPUP, "generate", design, "-o", os.path.join(WORK, name, "gen"), "--force"], a.timeout)
                for _ in range(a.repeat)]
         rows.append((title, "generate", statistics.median(g[0] for g in gen), max(g[1] for g in gen), "-", "ok"))
-        if not title.startswith("limits"):
+        native_only = title.startswith(("limits", "fine"))
+        if not native_only:
             wt = watch_updates(design, a.repeat, a.timeout)
             rows.append((title, "watch update after one resize", wt, float("nan"), "-", "ok" if wt == wt else "failed"))
             print(f"{title:55s} watch update {wt:7.2f} s", flush=True)
-        for engine in ("native",) if title.startswith("limits") else ("native", "wasm", "openscad"):
+        for engine in ("native",) if native_only else ("native", "wasm", "openscad"):
             reps = a.repeat if engine != "openscad" else 1
             res = []
             for _ in range(reps):
@@ -158,21 +177,40 @@ def main():
             print(f"{title:55s} {engine:9s} {dt:7.2f} s {rows[-1][3]:7.0f} MiB {rows[-1][4]:>7s} {status}", flush=True)
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), platform.processor())
     mem = next((l.split()[1] for l in open("/proc/meminfo") if l.startswith("MemTotal")), "?")
-    with open(os.path.join(ROOT, "bench", "RESULTS.md"), "w") as f:
-        f.write("# popup90 benchmark\n\n")
-        f.write(f"Machine: {os.cpu_count()} cores, {cpu}, {int(mem) // 1024 // 1024} GiB; {platform.platform()}.\n")
-        f.write(f"Command: `python3 bench/run.py` (median of {a.repeat} runs, openscad once; timeout {a.timeout:.0f} s).\n")
-        f.write("Wall time is end to end (design in, checked, generated, rendered, validated, STL out); peak memory is\n"
-                "GNU time's maximum resident set of the run (popup90, or the openscad / node it waits for).\n\n")
-        f.write("Target: issue 4's or 14's bound for that row (peak memory: 1024 MiB everywhere). The watch row is the\n"
-                "time watch prints for an update after one resize (a leaf's width -2 %, +2 %, ...; load, build, write).\n\n")
-        f.write("| design | engine | wall time (s) | target (s) | peak memory (MiB) | output triangles | status |\n"
-                "|---|---|---|---|---|---|---|\n")
-        for r in rows:
-            mem = "-" if r[3] != r[3] else f"{r[3]:.0f}"  # nan: killed at the timeout
-            t = target_of(r[0], r[1])
-            verdict = "-" if t is None else f"≤ {t:g}: {'met' if r[5] == 'ok' and r[2] <= t else 'not met'}"
-            f.write(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {verdict} | {mem} | {r[4]} | {r[5]} |\n")
+    path = os.path.join(ROOT, "bench", "RESULTS.md")
+    lines = open(path).read().split("\n") if os.path.exists(path) else []
+    # The main table: the rows under its "| design | engine |" header. With --only its other rows,
+    # and the text before it, stay as they were; the sections after it always stay.
+    head = next((i for i, l in enumerate(lines) if l.startswith("| design | engine |")), None)
+    before, kept, after = [], [], []
+    if head is not None:
+        end = head + 2
+        while end < len(lines) and lines[end].startswith("| "):
+            end += 1
+        before, kept, after = lines[:head], lines[head + 2:end], lines[end:]
+    def key(line):
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        return (cells[0], cells[1])
+    new = {}
+    for r in rows:
+        mem_mib = "-" if r[3] != r[3] else f"{r[3]:.0f}"  # nan: killed at the timeout
+        t = target_of(r[0], r[1])
+        verdict = "-" if t is None else f"≤ {t:g}: {'met' if r[5] == 'ok' and r[2] <= t else 'not met'}"
+        new[(r[0], r[1])] = f"| {r[0]} | {r[1]} | {r[2]:.2f} | {verdict} | {mem_mib} | {r[4]} | {r[5]} |"
+    table = [new.pop(key(l), l) for l in kept] if a.only else []
+    table += list(new.values())
+    if not a.only or not before:
+        before = ["# popup90 benchmark", "",
+                  f"Machine: {os.cpu_count()} cores, {cpu}, {int(mem) // 1024 // 1024} GiB; {platform.platform()}.",
+                  f"Command: `python3 bench/run.py` (median of {a.repeat} runs, openscad once; timeout {a.timeout:.0f} s).",
+                  "Wall time is end to end (design in, checked, generated, rendered, validated, STL out); peak memory is",
+                  "GNU time's maximum resident set of the run (popup90, or the openscad / node it waits for).", "",
+                  "Target: issue 4's or 14's bound for that row (peak memory: 1024 MiB everywhere; fine targets, issue 15:",
+                  "60 s and 2048 MiB). The watch row is the time watch prints for an update after one resize (a leaf's",
+                  "width -2 %, +2 %, ...; load, build, write).", ""]
+    with open(path, "w") as f:
+        f.write("\n".join(before + ["| design | engine | wall time (s) | target (s) | peak memory (MiB) | output triangles | status |",
+                                    "|---|---|---|---|---|---|---|"] + table + after))
     print("bench: wrote bench/RESULTS.md")
 
 

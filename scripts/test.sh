@@ -20,12 +20,13 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   # The fold check of every example (and of the bunny, torus and tower at other g_f), the
   # openscad/wasm agreement, the README tutorial, the Customizer grids, the (T, g_f) sweeps, the
-  # 500-component design, the comparison with the prototype's print and the slicer run unsanitized above; under the
-  # sanitizers they would take most of CI's time (the tutorial alone 318 s, 500 components 211 s,
-  # the prototype's bunny 74 s) for code the other tests cover (verify.caught,
-  # verify.printability, unit.edit, watch, render.*, targets.native, fuzz_layout).
+  # 500-component design, the 1M-triangle target, the comparison with the prototype's print and
+  # the slicer run unsanitized above; under the sanitizers they would take most of CI's time (the
+  # tutorial alone 318 s, 500 components 211 s, the prototype's bunny 74 s) for code the other
+  # tests cover (verify.caught, verify.printability, unit.edit, watch, render.*, targets.native,
+  # fuzz_layout).
   ctest --test-dir build-asan -j "$(nproc)" --output-on-failure --no-tests=error \
-    -E "verify.examples|verify.narrow_gap|verify.deterministic|targets.engines|tutorial|customizer|sweep|limits.components|reference.prototype_bunny|outputs.slicer"
+    -E "verify.examples|verify.narrow_gap|verify.deterministic|targets.engines|tutorial|customizer|sweep|limits.components|limits.fine_target|reference.prototype_bunny|outputs.slicer"
   exit
 fi
 bash scripts/build.sh

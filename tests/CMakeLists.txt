@@ -40,7 +40,7 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "outputs.report_target|outputs: the report of a target*" "outputs.previews|outputs: PNG previews*"
              "bad_inputs|bad inputs: every case*"
              "golden|golden: every example*" "files.concurrent_edits|files: two edits*" "files.concurrent_renders|files: renders into one folder*"
-             "files.signals|files: SIGTERM*" "files.reproducible|files: outputs are the same bytes*" "limits.components|limits: 500 components*" "limits.triangles|limits: a target of a million*"
+             "files.signals|files: SIGTERM*" "files.reproducible|files: outputs are the same bytes*" "limits.components|limits: 500 components*" "limits.fine_target|limits: a target of a million*" "limits.triangles|limits: a target of more than*"
              "tutorial|design loop: the README tutorial*" "watch|design loop: watch*"
              "customizer.bunny|customizer: the bunny*" "customizer.torus|customizer: the torus*" "customizer.double_torus|customizer: the double torus*"
              "customizer.tower|customizer: the tower*" "customizer.reference|customizer: the authors'*" "customizer.openscad|customizer: openscad*" "customizer.cli|customizer: popup90 verify*"

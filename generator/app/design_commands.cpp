@@ -170,6 +170,7 @@ int render_command(const DesignArgs& a) {
         st.islands, st.strips, st.relief_volume);
     for (const auto& n : p.notes.decisions) std::printf("  %s\n", n.c_str());
   }
+  if (!r.print_note.empty()) std::printf("%s: %s\n", a.out.c_str(), r.print_note.c_str());
   std::printf("wrote %s: %s (%s: %.1f s)\n", a.out.c_str(), r.report.summary().c_str(), r.engine.c_str(), r.seconds);
   if (!r.report_path.empty())
     std::printf("wrote %s, %s, %s\n", r.svg_path.c_str(), r.threemf_path.c_str(), r.report_path.c_str());

@@ -1,5 +1,6 @@
-// Limits (issue 6): a 500-component design is handled; a 1M-triangle target is refused with a
-// clear message before any geometry is built. (Their memory is measured by bench/run.py.)
+// Limits (issue 6, issue 15 item 4): a 500-component design is handled; a target of a million
+// triangles is simplified and renders to a closed manifold print, one of more is refused with a
+// clear message before any geometry is built. (Their time and memory: bench/run.py.)
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
@@ -35,6 +36,29 @@ std::string design_500() {
   }
   return d.dump(1);
 }
+
+// A torus 90 mm across (radii 30 and 15 mm) with ripples 0.03 mm high and 2 mm apart, as a scan
+// shows a surface: 2 u v triangles, u = 2 v (bench/fine_meshes.py makes the same one).
+void write_rippled_torus(const std::string& path, uint32_t v) {
+  const uint32_t u = 2 * v;
+  std::vector<Vec3> p;
+  for (uint32_t i = 0; i < u; ++i)
+    for (uint32_t j = 0; j < v; ++j) {
+      const double a = 2 * M_PI * i / u, b = 2 * M_PI * j / v;
+      const double r = 15 + 0.03 * std::sin(47 * a) * std::sin(23 * b);
+      p.emplace_back((30 + r * std::cos(b)) * std::cos(a), (30 + r * std::cos(b)) * std::sin(a), r * std::sin(b));
+    }
+  Mesh m;
+  m.vertices = p;
+  for (uint32_t i = 0; i < u; ++i)
+    for (uint32_t j = 0; j < v; ++j) {
+      const uint32_t a = i * v + j, b = ((i + 1) % u) * v + j, c = i * v + (j + 1) % v,
+                     d = ((i + 1) % u) * v + (j + 1) % v;
+      m.triangles.push_back({a, b, d});
+      m.triangles.push_back({a, d, c});
+    }
+  write_stl_binary(path, m);
+}
 }  // namespace
 
 TEST_CASE("limits: 500 components are generated and rendered") {
@@ -53,10 +77,44 @@ TEST_CASE("limits: 500 components are generated and rendered") {
   CHECK(m.bbox.max.x - m.bbox.min.x == doctest::Approx(2510));
 }
 
-TEST_CASE("limits: a target of a million triangles is refused with its count and what to do") {
-  // Binary STL: a million tiny triangles (only their number matters).
+TEST_CASE("limits: a target of a million triangles is simplified and renders") {
+  write_rippled_torus("fine.stl", 500);
+  REQUIRE(analyze(read_stl("fine.stl")).triangles == 1000000);
+  fs::remove("fine.popup.json");
+  const Cmd init = run(std::string(POPUP90_BIN) + " init --target fine.stl --size 90 -o fine.popup.json");
+  INFO(init.out);
+  REQUIRE(init.rc == 0);
+  // "simplified from 1000000 to N triangles (...), surface moved at most D mm"
+  const auto at = init.out.find("simplified from 1000000 to ");
+  REQUIRE(at != std::string::npos);
+  const size_t kept = std::stoul(init.out.substr(at + 27));
+  CHECK(kept <= 100000);
+  CHECK(kept >= 90000);
+  const auto moved = init.out.find("surface moved at most ", at);
+  REQUIRE(moved != std::string::npos);
+  const double d = std::stod(init.out.substr(moved + 22));
+  MESSAGE("1M triangles simplified to " << kept << ", surface moved at most " << d << " mm");
+  CHECK(d <= 0.05);
+  CHECK(d > 0);
+  const Cmd add = run(std::string(POPUP90_BIN) + " add fine.popup.json --on base");
+  INFO(add.out);
+  REQUIRE(add.rc == 0);
+  fs::remove_all("fine_out");
+  const Cmd r = run(std::string(POPUP90_BIN) + " render fine.popup.json -q -o fine_out/fine.stl");
+  INFO(r.out);
+  REQUIRE(r.rc == 0);
+  const MeshReport m = analyze(read_stl("fine_out/fine.stl"));
+  CHECK_MESSAGE(m.closed_manifold(), m.summary());
+  CHECK(m.components == 1);
+  CHECK(std::abs(m.bbox.min.z) < 1e-5);
+  // The report says it too.
+  CHECK(read_text_file("fine_out/fine.report.md").find("simplified from 1000000 to") != std::string::npos);
+}
+
+TEST_CASE("limits: a target of more than a million triangles is refused with its count and what to do") {
+  // Binary STL: a million and one tiny triangles (only their number matters).
   std::string stl(80, ' ');
-  const uint32_t n = 1000000;
+  const uint32_t n = 1000001;
   stl.append(reinterpret_cast<const char*>(&n), 4);
   std::string tri(50, '\0');
   for (uint32_t i = 0; i < n; ++i) {
@@ -83,6 +141,6 @@ TEST_CASE("limits: a target of a million triangles is refused with its count and
   const Cmd r = run(std::string(POPUP90_BIN) + " generate million.popup.json -o million_out");
   INFO(r.out);
   CHECK(r.rc == 2);
-  CHECK(r.out.find("the mesh has 1000000 faces, more than popup90's limit of 300000") != std::string::npos);
+  CHECK(r.out.find("the mesh has 1000001 faces, more than popup90's limit of 1000000") != std::string::npos);
   CHECK(!fs::exists("million_out"));
 }

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -34,10 +35,15 @@
 #include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_placement.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <CGAL/alpha_wrap_3.h>
 
 #include "popup90/base/error.hpp"
@@ -270,6 +276,41 @@ void repair(SM& sm, double scale, TargetInfo& inf, const std::string& where, con
   inf.repairs.push_back(was + ": " + how + (filled ? "" : ", surface moved at most " + fmt_len(moved) + " mm"));
 }
 
+// A fine target (a scan, a model exported at a high resolution) is simplified before anything
+// else (issue 15, item 4): every boolean of the build and the print meets its triangles, whose
+// count sets the time and memory, while a patch T thick on a 0.4 mm nozzle shows nothing of a
+// detail below a tenth of a millimetre. Edge collapse with CGAL's Lindstrom-Turk cost and
+// placement down to kSimplifyTo faces; the distance between the two surfaces is then measured
+// both ways, and above kMaxSimplifyMove it is done again keeping twice as many faces (up to the
+// original: no simplification). Measured on the 2-core machine: a 1M-triangle rippled torus
+// 22 s, 0.009 mm; bunny00 Loop-refined to 300k, 7 s, 0.025 mm (shortest edge to its midpoint:
+// 0.21 mm there; Lindstrom-Turk within CGAL's Bounded_distance_placement: 90 s on the torus).
+constexpr size_t kSimplifyAbove = 200000;
+constexpr size_t kSimplifyTo = 100000;
+constexpr double kMaxSimplifyMove = 0.05;  // mm: half a 0.1 mm layer
+
+void simplify(SM& sm, double scale, TargetInfo& inf) {
+  namespace SMS = CGAL::Surface_mesh_simplification;
+  const size_t before = sm.number_of_faces();
+  for (size_t keep = kSimplifyTo; keep < before; keep *= 2) {
+    SM s = sm;
+    // A closed triangle mesh has 3/2 edges per face.
+    SMS::edge_collapse(
+        s, SMS::Count_stop_predicate<SM>(keep * 3 / 2),
+        CGAL::parameters::get_cost(SMS::LindstromTurk_cost<SM>()).get_placement(SMS::LindstromTurk_placement<SM>()));
+    s.collect_garbage();
+    const double moved = std::max(distance_to(s, sm), distance_to(sm, s)) * scale;
+    if (moved > kMaxSimplifyMove) continue;
+    inf.simplified_from = before;
+    inf.simplify_distance = moved;
+    inf.repairs.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(s.number_of_faces()) +
+                          " triangles (finer than a print shows; the booleans' time grows with them), surface moved " +
+                          "at most " + fmt_len(moved) + " mm");
+    sm = std::move(s);
+    return;
+  }
+}
+
 // A polygon soup as read from a file: points and faces of 3 or more point indices.
 struct Soup {
   std::vector<K::Point_3> points;
@@ -483,8 +524,9 @@ SM read_mesh(const Design& d, TargetInfo& inf) {
   auto limit = [&](size_t n) {
     if (n > kMaxTargetTriangles)
       throw Error(where + ": the mesh has " + std::to_string(n) + " faces, more than popup90's limit of " +
-                  std::to_string(kMaxTargetTriangles) +
-                  " (about 1 GiB of memory for the exact booleans): simplify it first, "
+                  std::to_string(kMaxTargetTriangles) + " (popup90 simplifies a finer target itself, to about " +
+                  std::to_string(kSimplifyTo) +
+                  " triangles, but reading more takes more time and memory than it allows): simplify it first, "
                   "e.g. with a mesh decimation tool (a pop-up keeps only what its patches reach)");
   };
   SM sm;
@@ -528,10 +570,17 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     PMP::triangulate_faces(sm);
     inf.repairs.push_back("triangulated polygonal faces");
   }
+  // Faces of three points on a line bound nothing (and CGAL's alpha wrap crashes on a mesh of
+  // only such faces): a mesh of nothing else is no surface to repair.
+  if (std::all_of(sm.faces().begin(), sm.faces().end(),
+                  [&](SM::Face_index f) { return PMP::is_degenerate_triangle_face(f, sm); }))
+    throw Error(where + ": every one of its " + std::to_string(sm.number_of_faces()) +
+                " faces is degenerate (its corners on a line): the mesh has no surface, so it bounds no volume");
   if (!CGAL::is_closed(sm)) {
     PMP::stitch_borders(sm);
     if (CGAL::is_closed(sm)) inf.repairs.push_back("stitched duplicated border edges");
   }
+  if (sm.number_of_faces() > kSimplifyAbove) simplify(sm, t.scale, inf);
   // Open or crossing itself: repaired unless the design says not to.
   if (const size_t boundary = border_edges(sm); boundary > 0) {
     const std::string was = "the mesh is not closed: " + std::to_string(boundary) + " boundary edges";

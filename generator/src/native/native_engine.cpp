@@ -5,11 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -17,6 +21,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/transform.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 #include <polyclipping/clipper.hpp>
 
@@ -669,7 +674,107 @@ ESM NativeEngine::State::component_body(Request& rq, const csg::PatchSolid& a, c
   return subtract_all(boolean(A.impl().m, B.impl().m, Bool::unite), cuts);
 }
 
+namespace {
+
+// Where the float rounding of an STL merged vertices of the exact print (a target grazing a slab
+// plane leaves clusters of sub-micrometre edges there), the stored mesh pinches: edges of 4 or
+// more faces, vertices whose faces form two fans. Those places are re-triangulated from the
+// stored vertices themselves: the faces within `radius` of a defect are removed and each hole
+// filled without new vertices (PMP::triangulate_hole), so storing changes nothing again. The
+// radius grows from 5 um to 0.1 mm until the result is a closed manifold; `moved` gets how far
+// the new faces lie from the removed ones (sampled), `replaced` how many faces were removed.
+std::optional<Mesh> retriangulate_defects(const Mesh& stored, double* moved, size_t* replaced) {
+  using IK = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using ISM = CGAL::Surface_mesh<IK::Point_3>;
+  const auto& V = stored.vertices;
+  const auto& F = stored.triangles;
+  std::map<std::pair<uint32_t, uint32_t>, int> uses;
+  for (const auto& t : F)
+    for (int e = 0; e < 3; ++e) uses[std::minmax(t[e], t[(e + 1) % 3])]++;
+  std::vector<char> bad(V.size(), 0);
+  for (const auto& [e, n] : uses)
+    if (n != 2) bad[e.first] = bad[e.second] = 1;
+  {  // a vertex whose faces are not one fan
+    std::vector<std::vector<uint32_t>> around(V.size());
+    for (uint32_t f = 0; f < F.size(); ++f)
+      for (uint32_t v : F[f]) around[v].push_back(f);
+    for (uint32_t v = 0; v < V.size(); ++v) {
+      const auto& fs = around[v];
+      std::vector<uint32_t> fan(fs.size());
+      std::iota(fan.begin(), fan.end(), 0u);
+      std::function<uint32_t(uint32_t)> root = [&](uint32_t i) { return fan[i] == i ? i : fan[i] = root(fan[i]); };
+      for (size_t i = 0; i < fs.size(); ++i)
+        for (size_t j = i + 1; j < fs.size(); ++j) {
+          int shared = 0;
+          for (uint32_t a : F[fs[i]])
+            for (uint32_t b : F[fs[j]]) shared += a == b;
+          if (shared >= 2) fan[root(i)] = root(j);
+        }
+      size_t fans = 0;
+      for (size_t i = 0; i < fs.size(); ++i) fans += root(i) == i;
+      if (fans > 1) bad[v] = 1;
+    }
+  }
+  std::vector<Vec3> defects;
+  for (uint32_t v = 0; v < V.size(); ++v)
+    if (bad[v]) defects.push_back(V[v]);
+  if (defects.empty()) return std::nullopt;
+  for (double radius = 0.005; radius <= 0.1 + 1e-12; radius *= 2) {
+    std::vector<char> cut(F.size(), 0);
+    std::vector<IK::Triangle_3> removed;
+    auto point = [&](uint32_t v) { return IK::Point_3(V[v].x, V[v].y, V[v].z); };
+    for (uint32_t f = 0; f < F.size(); ++f)
+      for (uint32_t v : F[f])
+        for (const Vec3& d : defects)
+          if (!cut[f] && glm::length(V[v] - d) <= radius) {
+            cut[f] = 1;
+            removed.emplace_back(point(F[f][0]), point(F[f][1]), point(F[f][2]));
+          }
+    ISM sm;
+    for (const Vec3& v : V) sm.add_vertex(IK::Point_3(v.x, v.y, v.z));
+    bool ok = true;
+    for (uint32_t f = 0; f < F.size() && ok; ++f)
+      if (!cut[f])
+        ok = sm.add_face(ISM::Vertex_index(F[f][0]), ISM::Vertex_index(F[f][1]), ISM::Vertex_index(F[f][2])) !=
+             ISM::null_face();
+    if (!ok) continue;  // the defects reach further than the faces removed
+    std::vector<ISM::Halfedge_index> holes;
+    PMP::extract_boundary_cycles(sm, std::back_inserter(holes));
+    std::vector<ISM::Face_index> added;
+    for (auto h : holes) PMP::triangulate_hole(sm, h, std::back_inserter(added));
+    if (!CGAL::is_closed(sm)) continue;
+    Mesh out;
+    out.vertices = V;
+    for (auto f : sm.faces()) {
+      std::array<uint32_t, 3> t{};
+      int k = 0;
+      for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) t[k++] = static_cast<uint32_t>(v.idx());
+      out.triangles.push_back(t);
+    }
+    out = as_stored(out);
+    if (!analyze(out).closed_manifold()) continue;
+    double far = 0;
+    for (auto f : added) {
+      std::array<IK::Point_3, 3> q;
+      int k = 0;
+      for (auto v : CGAL::vertices_around_face(sm.halfedge(f), sm)) q[k++] = sm.point(v);
+      for (const IK::Point_3& x : {CGAL::centroid(q[0], q[1], q[2]), CGAL::midpoint(q[0], q[1]),
+                                   CGAL::midpoint(q[1], q[2]), CGAL::midpoint(q[2], q[0])}) {
+        double d2 = 1e300;
+        for (const auto& t : removed) d2 = std::min(d2, CGAL::to_double(CGAL::squared_distance(x, t)));
+        far = std::max(far, std::sqrt(d2));
+      }
+    }
+    *moved = far, *replaced = removed.size();
+    return out;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 Mesh NativeEngine::print(const csg::Program& prog, const std::function<void(size_t, size_t)>& progress) {
+  print_note_.clear();
   State::Request rq{prog};
   const auto& patches = prog.patches;
   const size_t n = patches.size();
@@ -698,8 +803,17 @@ Mesh NativeEngine::print(const csg::Program& prog, const std::function<void(size
   Mesh out = wrap(ESM(all)).mesh();
   if (analyze(as_stored(out)).closed_manifold()) return out;
   // Exact results can hold features far below the float precision of an STL (slivers where the
-  // target grazes a slab plane) that rounding pinches. Collapse such needles and flip such caps,
-  // from the gentlest setting up, keeping a result only if it changes the volume by < 0.01%.
+  // target grazes a slab plane) that rounding pinches. Re-triangulate the pinched places from the
+  // stored vertices (in double: a fraction of a second on a 100k-triangle target) ...
+  double moved = 0;
+  size_t replaced = 0;
+  if (auto sealed = retriangulate_defects(as_stored(out), &moved, &replaced)) {
+    print_note_ = "the STL's float rounding pinched the print at " + std::to_string(replaced) +
+                  " faces: re-triangulated there, surface moved at most " + fmt_len(moved) + " mm";
+    return *sealed;
+  }
+  // ... else collapse such needles and flip such caps in the exact print, from the gentlest
+  // setting up, keeping a result only if it changes the volume by < 0.01% (seconds each).
   const double vol = volume_of(all);
   const struct {
     double cap_deg, needle, length;
@@ -708,9 +822,16 @@ Mesh NativeEngine::print(const csg::Program& prog, const std::function<void(size
     ESM fixed = all;
     PMP::experimental::remove_almost_degenerate_faces(fixed, std::cos(st.cap_deg * CGAL_PI / 180.0), st.needle,
                                                       st.length);
-    if (std::abs(volume_of(fixed) - vol) > 1e-4 * std::abs(vol)) continue;
+    const double change = std::abs(volume_of(fixed) - vol) / std::abs(vol);
+    if (change > 1e-4) continue;
     Mesh m = wrap(std::move(fixed)).mesh();
-    if (analyze(as_stored(m)).closed_manifold()) return m;
+    if (analyze(as_stored(m)).closed_manifold()) {
+      print_note_ =
+          "the STL's float rounding pinched the print: needles and caps of the exact print removed "
+          "(volume changed by " +
+          fmt_len(100 * change) + " %)";
+      return m;
+    }
   }
   return out;  // the caller reports what is wrong with it
 }

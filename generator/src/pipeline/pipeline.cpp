@@ -347,6 +347,7 @@ const std::vector<ProductStep>& print_product_steps() {
                          &x.p.target_info, {}};
          if (x.p.target) in.bodies90 = posed_bodies(x.p, 90);
          x.rep = make_report(in, x.mesh, x.r.engine, fs::path(x.o.stl_path).filename().string());
+         if (!x.r.print_note.empty()) x.rep->notes.push_back(x.r.print_note);
        }},
       {[](const RenderOptions& o) { return o.verify; },
        [](PrintProducts& x) {
@@ -422,6 +423,7 @@ RenderResult render(const Prepared& p, const RenderOptions& o) {
           p.program, [&](size_t done, size_t total) { progress.status("native: patches", done, total); }));
       progress.finish();
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.print_note = p.engine->print_note();
       validate(mesh, o, r);
     } else {
       std::vector<std::string> args{"-D", "part=\"" + o.part + "\""};

@@ -188,7 +188,7 @@ std::string to_markdown(const FabricationReport& r) {
       << " mm³); " << num(r.target_in_base - r.covered, 0) << " mm³ of it is not reproduced, and "
       << num(r.target_outside_base, 0) << " mm³ of the target lies outside the base box (ignored by construction).\n\n";
     if (!r.target_repairs.empty()) {
-      o << "Target mesh repaired:\n";
+      o << "Target mesh, as popup90 prepared it (repairs, simplification):\n";
       for (const auto& x : r.target_repairs) o << "- " << x << "\n";
       o << "\n";
     }

@@ -19,13 +19,18 @@ struct TargetInfo {
   // original one.
   std::string repair;
   double repair_distance = 0;
+  // A target finer than a print shows is simplified first (above 200k triangles, to about 100k):
+  // its triangle count as read (0: not simplified) and the largest distance (mm, placed, sampled
+  // both ways) between the simplified and the original surface.
+  size_t simplified_from = 0;
+  double simplify_distance = 0;
   Box3 bbox;          // placed, mm
   double volume = 0;  // placed, mm³
 };
 
-// Targets above this many triangles are refused: bunny00 (75k) peaks at ~0.2 GiB, and memory
-// grows with the mesh, so 300k stays within the 1 GiB the benchmark allows.
-constexpr size_t kMaxTargetTriangles = 300000;
+// Targets above this many triangles are refused: one is simplified before the booleans see it,
+// but reading and simplifying it costs time and memory in proportion (1M: see bench/RESULTS.md).
+constexpr size_t kMaxTargetTriangles = 1000000;
 
 // Reads STL (ASCII/binary), OFF, OBJ or PLY, resolved relative to the design file; applies
 // scale, up and translate (SPEC §2). Throws Error saying what is wrong and how much (boundary

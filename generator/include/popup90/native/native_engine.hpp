@@ -47,6 +47,9 @@ class NativeEngine final : public csg::Geometry {
   Solid eval(const csg::Program& prog, const csg::NodeP& n);
   // The print solid: all patches flat, united, translated by +T (bed at z = 0).
   Mesh print(const csg::Program& prog, const std::function<void(size_t done, size_t total)>& progress = {});
+  // What the last print() did to keep its STL a closed manifold ("": nothing), with how far it
+  // moved the surface: said to the user beside the print.
+  const std::string& print_note() const { return print_note_; }
   // Drops the solids no question used since the last call (after an edit: those of nodes it
   // replaced); returns how many are kept.
   size_t forget_unused();
@@ -67,6 +70,7 @@ class NativeEngine final : public csg::Geometry {
 
  private:
   std::unique_ptr<State> st_;
+  std::string print_note_;
 };
 
 }  // namespace popup90

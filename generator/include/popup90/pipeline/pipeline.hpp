@@ -101,7 +101,8 @@ struct RenderResult {
   std::vector<std::string> slicer_problems;  // with slice: what the slicer complained about
   std::vector<std::string> pngs;             // with previews
   std::string openscad_version;
-  double seconds = 0;  // the engine's time
+  double seconds = 0;      // the engine's time
+  std::string print_note;  // native: what it did to keep the STL a closed manifold (NativeEngine::print_note)
   MeshReport report;
   std::vector<std::string> files;  // every file written
 };
