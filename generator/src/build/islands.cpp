@@ -3,6 +3,7 @@
 // pass); pieces of a body not connected to its concave hinge (islands) are removed (SPEC §4.6).
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <tuple>
 
@@ -59,12 +60,12 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
   if (pieces.size() <= 1) return;
   std::vector<NodeP> parts{s.body};
   std::vector<size_t> kept;
-  std::vector<Box3> islands;
+  std::vector<std::pair<Box3, size_t>> islands;  // box, index into pieces
   for (size_t i = 0; i < pieces.size(); ++i) {
     if (reaches(b.k, s.ref, pieces[i], true))
       kept.push_back(i);
     else
-      islands.push_back(pieces[i]);
+      islands.emplace_back(pieces[i], i);
   }
   // Boxes on a 1e-6 mm grid, in order of place: a piece's box comes from interval bounds of exact
   // points, which differ in the last bits with what was computed before (and with the compiler's
@@ -72,8 +73,9 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
   const auto snap = [](const Vec3& v) {
     return Vec3(std::round(v.x * 1e6) / 1e6, std::round(v.y * 1e6) / 1e6, std::round(v.z * 1e6) / 1e6);
   };
-  for (Box3& box : islands) box = {snap(box.min), snap(box.max)};
-  std::sort(islands.begin(), islands.end(), [](const Box3& p, const Box3& q) {
+  for (auto& [box, i] : islands) box = {snap(box.min), snap(box.max)};
+  std::sort(islands.begin(), islands.end(), [](const auto& a, const auto& c) {
+    const Box3 &p = a.first, &q = c.first;
     return std::tie(p.min.x, p.min.y, p.min.z, p.max.x, p.max.y, p.max.z) <
            std::tie(q.min.x, q.min.y, q.min.z, q.max.x, q.max.y, q.max.z);
   });
@@ -82,7 +84,7 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
   // reaches below any slab (where the island is slab) and as far past it as the hinged part leaves
   // room for, with as much again to spare for the hinged part moving toward it.
   const double drift = b.d.print.g - b.prog.ranges.g.lo + 0.1;  // how far its edges may move (mm)
-  for (const Box3& box : islands) {
+  for (const auto& [box, island] : islands) {
     std::optional<Box3> cut;
     for (const double m : {2 * drift, drift, 0.0}) {
       const double grow = m > 0 ? m : kEps, spare = m > 0 ? drift : 0.0;
@@ -95,8 +97,37 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
       }
     }
     if (!cut) {
-      b.note(patch_name(s.ref) + ": an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
-             "] is kept: its box overlaps the hinged part");
+      // The hinged part reaches into the island's box (a lobe of the target beside the part that
+      // goes on, touching it at an edge or a point: no print holds it): cut the octants of the
+      // box that hold some of the island and none of the hinged part, down to 1/64 of its size,
+      // and there the octants that hold both (a notch of at most that size in the hinged part,
+      // where the two touch); keep that only if the island is gone with it and nothing else split.
+      const std::vector<size_t> self{island};
+      std::vector<Box3> cells;
+      std::function<void(const Box3&, int)> clear = [&](const Box3& c, int depth) {
+        if (!b.geo->pieces_meet(b.prog, s.body, self, c)) return;
+        if (depth == 0 || !b.geo->pieces_meet(b.prog, s.body, kept, c)) return cells.push_back(c);
+        const Vec3 mid = snap(0.5 * (c.min + c.max));
+        for (int o = 0; o < 8; ++o)
+          clear({{o & 1 ? mid.x : c.min.x, o & 2 ? mid.y : c.min.y, o & 4 ? mid.z : c.min.z},
+                 {o & 1 ? c.max.x : mid.x, o & 2 ? c.max.y : mid.y, o & 4 ? c.max.z : mid.z}},
+                depth - 1);
+      };
+      clear({snap(box.min - Vec3(kEps)), snap(box.max + Vec3(kEps))}, 6);
+      std::vector<NodeP> trial{s.body};
+      for (const Box3& c : cells)
+        trial.push_back(csg::box_node({c.min.x, c.max.x, c.min.y, c.max.y, c.min.z, c.max.z},
+                                      "island beside the hinged part: the part of its box clear of it, removed"));
+      if (cells.empty() || b.geo->pieces(b.prog, csg::subtract(trial)).size() != pieces.size() - 1) {
+        b.note(patch_name(s.ref) + ": an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
+               "] is kept: its box overlaps the hinged part");
+        continue;
+      }
+      parts.insert(parts.end(), trial.begin() + 1, trial.end());
+      b.notes.stats.islands++;
+      b.note(patch_name(s.ref) + ": removed an island beside the hinged part at x [" + fmt_len(box.min.x) + ", " +
+             fmt_len(box.max.x) + "], y [" + fmt_len(box.min.y) + ", " + fmt_len(box.max.y) + "] (" +
+             std::to_string(cells.size()) + " boxes)");
       continue;
     }
     parts.push_back(csg::box_node({cut->min.x, cut->max.x, cut->min.y, cut->max.y, cut->min.z, cut->max.z},
