@@ -24,6 +24,42 @@ std::string split_reason(Build& b, const csg::PatchSolid& s) {
   return "";
 }
 
+// Boxes on a 1e-6 mm grid: a piece's box comes from interval bounds of exact points, which differ
+// in the last bits with what was computed before (and with the compiler's optimisation); the file
+// must not.
+Vec3 snap(const Vec3& v) {
+  return Vec3(std::round(v.x * 1e6) / 1e6, std::round(v.y * 1e6) / 1e6, std::round(v.z * 1e6) / 1e6);
+}
+
+// When the hinged part (`kept`) reaches into the box of piece `island` of s's body (a lobe of the
+// target beside the part that goes on, touching it at an edge or a point: no print holds it): the
+// octants of the box that hold some of the island and none of the hinged part, down to 1/64 of
+// its size, and there the octants that hold both (a notch of at most that size in the hinged
+// part, where the two touch). Empty unless cutting them removes the island and splits nothing else
+// (`pieces`: how many the body has).
+constexpr const char* kBesideWhy = "island beside the hinged part: the part of its box clear of it, removed";
+
+std::vector<Box3> octants_clear(Build& b, const csg::PatchSolid& s, size_t pieces, size_t island,
+                                const std::vector<size_t>& kept, const Box3& box) {
+  const std::vector<size_t> self{island};
+  std::vector<Box3> cells;
+  std::function<void(const Box3&, int)> clear = [&](const Box3& c, int depth) {
+    if (!b.geo->pieces_meet(b.prog, s.body, self, c)) return;
+    if (depth == 0 || !b.geo->pieces_meet(b.prog, s.body, kept, c)) return cells.push_back(c);
+    const Vec3 mid = snap(0.5 * (c.min + c.max));
+    for (int o = 0; o < 8; ++o)
+      clear({{o & 1 ? mid.x : c.min.x, o & 2 ? mid.y : c.min.y, o & 4 ? mid.z : c.min.z},
+             {o & 1 ? c.max.x : mid.x, o & 2 ? c.max.y : mid.y, o & 4 ? c.max.z : mid.z}},
+            depth - 1);
+  };
+  clear({snap(box.min - Vec3(kEps)), snap(box.max + Vec3(kEps))}, 6);
+  std::vector<NodeP> trial{s.body};
+  for (const Box3& c : cells)
+    trial.push_back(csg::box_node({c.min.x, c.max.x, c.min.y, c.max.y, c.min.z, c.max.z}, kBesideWhy));
+  if (cells.empty() || b.geo->pieces(b.prog, csg::subtract(trial)).size() != pieces - 1) return {};
+  return cells;
+}
+
 }  // namespace
 
 // A fallback changes outlines (its ancestors' cut-outs), so repeat until nothing changes.
@@ -67,12 +103,7 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
     else
       islands.emplace_back(pieces[i], i);
   }
-  // Boxes on a 1e-6 mm grid, in order of place: a piece's box comes from interval bounds of exact
-  // points, which differ in the last bits with what was computed before (and with the compiler's
-  // optimisation); the file must not.
-  const auto snap = [](const Vec3& v) {
-    return Vec3(std::round(v.x * 1e6) / 1e6, std::round(v.y * 1e6) / 1e6, std::round(v.z * 1e6) / 1e6);
-  };
+  // In order of place (snap: on the 1e-6 mm grid).
   for (auto& [box, i] : islands) box = {snap(box.min), snap(box.max)};
   std::sort(islands.begin(), islands.end(), [](const auto& a, const auto& c) {
     const Box3 &p = a.first, &q = c.first;
@@ -96,45 +127,23 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
         break;
       }
     }
-    if (!cut) {
-      // The hinged part reaches into the island's box (a lobe of the target beside the part that
-      // goes on, touching it at an edge or a point: no print holds it): cut the octants of the
-      // box that hold some of the island and none of the hinged part, down to 1/64 of its size,
-      // and there the octants that hold both (a notch of at most that size in the hinged part,
-      // where the two touch); keep that only if the island is gone with it and nothing else split.
-      const std::vector<size_t> self{island};
-      std::vector<Box3> cells;
-      std::function<void(const Box3&, int)> clear = [&](const Box3& c, int depth) {
-        if (!b.geo->pieces_meet(b.prog, s.body, self, c)) return;
-        if (depth == 0 || !b.geo->pieces_meet(b.prog, s.body, kept, c)) return cells.push_back(c);
-        const Vec3 mid = snap(0.5 * (c.min + c.max));
-        for (int o = 0; o < 8; ++o)
-          clear({{o & 1 ? mid.x : c.min.x, o & 2 ? mid.y : c.min.y, o & 4 ? mid.z : c.min.z},
-                 {o & 1 ? c.max.x : mid.x, o & 2 ? c.max.y : mid.y, o & 4 ? c.max.z : mid.z}},
-                depth - 1);
-      };
-      clear({snap(box.min - Vec3(kEps)), snap(box.max + Vec3(kEps))}, 6);
-      std::vector<NodeP> trial{s.body};
-      for (const Box3& c : cells)
-        trial.push_back(csg::box_node({c.min.x, c.max.x, c.min.y, c.max.y, c.min.z, c.max.z},
-                                      "island beside the hinged part: the part of its box clear of it, removed"));
-      if (cells.empty() || b.geo->pieces(b.prog, csg::subtract(trial)).size() != pieces.size() - 1) {
-        b.note(patch_name(s.ref) + ": an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
-               "] is kept: its box overlaps the hinged part");
-        continue;
-      }
-      parts.insert(parts.end(), trial.begin() + 1, trial.end());
-      b.notes.stats.islands++;
-      b.note(patch_name(s.ref) + ": removed an island beside the hinged part at x [" + fmt_len(box.min.x) + ", " +
-             fmt_len(box.max.x) + "], y [" + fmt_len(box.min.y) + ", " + fmt_len(box.max.y) + "] (" +
-             std::to_string(cells.size()) + " boxes)");
+    std::vector<Box3> cuts;
+    if (cut)
+      cuts = {*cut};
+    else
+      cuts = octants_clear(b, s, pieces.size(), island, kept, box);
+    if (cuts.empty()) {
+      b.note(patch_name(s.ref) + ": an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
+             "] is kept: its box overlaps the hinged part");
       continue;
     }
-    parts.push_back(csg::box_node({cut->min.x, cut->max.x, cut->min.y, cut->max.y, cut->min.z, cut->max.z},
-                                  "island: not connected to the concave hinge, removed"));
+    for (const Box3& c : cuts)
+      parts.push_back(csg::box_node({c.min.x, c.max.x, c.min.y, c.max.y, c.min.z, c.max.z},
+                                    cut ? "island: not connected to the concave hinge, removed" : kBesideWhy));
     b.notes.stats.islands++;
-    b.note(patch_name(s.ref) + ": removed an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
-           "], y [" + fmt_len(box.min.y) + ", " + fmt_len(box.max.y) + "]");
+    b.note(patch_name(s.ref) + ": removed an island" + (cut ? "" : " beside the hinged part") + " at x [" +
+           fmt_len(box.min.x) + ", " + fmt_len(box.max.x) + "], y [" + fmt_len(box.min.y) + ", " + fmt_len(box.max.y) +
+           "]" + (cut ? "" : " (" + std::to_string(cuts.size()) + " boxes)"));
   }
   if (parts.size() > 1) s.body = csg::subtract(parts);
 }

@@ -301,8 +301,6 @@ void simplify(SM& sm, double scale, TargetInfo& inf) {
     s.collect_garbage();
     const double moved = std::max(distance_to(s, sm), distance_to(sm, s)) * scale;
     if (moved > kMaxSimplifyMove) continue;
-    inf.simplified_from = before;
-    inf.simplify_distance = moved;
     inf.repairs.push_back("simplified from " + std::to_string(before) + " to " + std::to_string(s.number_of_faces()) +
                           " triangles (finer than a print shows; the booleans' time grows with them), surface moved " +
                           "at most " + fmt_len(moved) + " mm");

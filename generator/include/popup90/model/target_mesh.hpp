@@ -12,18 +12,13 @@ namespace popup90 {
 struct TargetInfo {
   std::string path;  // resolved file
   size_t triangles = 0;
-  std::vector<std::string> repairs;  // what was repaired, in order
+  std::vector<std::string> repairs;  // what was repaired (or simplified, if finer than 200k triangles), in order
   // The repair of an open or self-intersecting mesh ("": none was needed): "filled 2 holes",
   // "autorefined", "wrapped (alpha 1.5 mm, offset 0.2 mm)"; and the largest distance (mm, placed,
   // sampled at the repaired surface's vertices and face centres) from the repaired surface to the
   // original one.
   std::string repair;
   double repair_distance = 0;
-  // A target finer than a print shows is simplified first (above 200k triangles, to about 100k):
-  // its triangle count as read (0: not simplified) and the largest distance (mm, placed, sampled
-  // both ways) between the simplified and the original surface.
-  size_t simplified_from = 0;
-  double simplify_distance = 0;
   Box3 bbox;          // placed, mm
   double volume = 0;  // placed, mm³
 };
