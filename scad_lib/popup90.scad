@@ -178,8 +178,8 @@ module p90_box(x, y, z) {
 //   trimmed patches, flat frame) projected onto the bed, offset by g, kept within the band
 //   x in [x[0], x[1]], y in [y[0], y[1]] (so it never crosses the component's own concave
 //   hinges), through the slab from z = -T - 1 up to top. Subtract it from a patch.
-//   Reference: its offset(delta = g) (mitred) is what the native engine's outline_rings()
-//   matches with Clipper's mitre join on the same projection.
+//   Reference: its offset(delta = g) (mitred) of the children's projections, united, is what
+//   the native engine's outline_rings() matches with Clipper's mitre join.
 // Arguments:
 //   x = [x0, x1] band along the folds (the component's width widened by g).
 //   y = [y0, y1] band across the folds (the component's flat footprint).
@@ -192,7 +192,10 @@ module p90_outline_cut(x, y, top=1, fill=[], g=$g, T=$T) {
   translate([0, 0, -T - 1]) linear_extrude(height = T + 1 + top)
     intersection() {
       union() {
-        offset(delta = g) projection() children();
+        // Each child projected alone and the projections united in 2D: OpenSCAD 2025's Manifold
+        // offset of the projection of their 3D union lost area where two trimmed patches meet
+        // at a fold (the authors' bunny at g_f = 0.4), and CGAL need not unite them in 3D.
+        offset(delta = g) union() for (i = [0:1:$children - 1]) projection() children(i);
         for (p = fill) polygon(p);
       }
       translate([x[0], y[0]]) square([x[1] - x[0], y[1] - y[0]]);

@@ -31,4 +31,5 @@ if [ "${1:-}" = "--sanitize" ]; then
 fi
 bash scripts/build.sh
 bash scripts/make_targets.sh
-ctest --test-dir build -j "$(nproc)" --output-on-failure --no-tests=error
+# The long tests (ctest -L long: openscad 2021.01 over every Customizer value, ~25 min) are run by hand.
+ctest --test-dir build -j "$(nproc)" --output-on-failure --no-tests=error -LE long

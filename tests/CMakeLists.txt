@@ -56,5 +56,18 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${name})
 endforeach()
 
+# The whole Customizer grid of every target example rendered by Debian's openscad (2021.01, CGAL:
+# ~15 s a render, ~25 min in all): `ctest -L long`; scripts/test.sh leaves them out.
+foreach(pair "bunny|the bunny" "torus|the torus" "double_torus|the double torus" "tower|the tower" "reference|the authors'")
+  string(REPLACE "|" ";" pair ${pair})
+  list(GET pair 0 name)
+  list(GET pair 1 filter)
+  add_test(NAME e2e.long.customizer_openscad.${name}
+           COMMAND popup90_e2e "--test-case=customizer (long): openscad 2021.01, ${filter}*")
+  set_tests_properties(e2e.long.customizer_openscad.${name} PROPERTIES LABELS long
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_${name})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_${name})
+endforeach()
+
 # The layering of generator/ (tests/layers.cmake): no include from a lower layer into a higher one.
 add_test(NAME lint.layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)

@@ -40,7 +40,7 @@ Vec3 snap(const Vec3& v) {
 constexpr const char* kBesideWhy = "island beside the hinged part: the part of its box clear of it, removed";
 
 std::vector<Box3> octants_clear(Build& b, const csg::PatchSolid& s, size_t pieces, size_t island,
-                                const std::vector<size_t>& kept, const Box3& box) {
+                                const std::vector<size_t>& kept, const Box3& box, double drift) {
   const std::vector<size_t> self{island};
   std::vector<Box3> cells;
   std::function<void(const Box3&, int)> clear = [&](const Box3& c, int depth) {
@@ -52,7 +52,12 @@ std::vector<Box3> octants_clear(Build& b, const csg::PatchSolid& s, size_t piece
              {o & 1 ? c.max.x : mid.x, o & 2 ? c.max.y : mid.y, o & 4 ? c.max.z : mid.z}},
             depth - 1);
   };
-  clear({snap(box.min - Vec3(kEps)), snap(box.max + Vec3(kEps))}, 6);
+  // Searched in the box grown by the drift (below any slab where the island is slab), so the
+  // cells at its edges reach as far as the island may grow at other values (a smaller g_f
+  // lengthens a patch's body at its far end: the held-out elephant at g_f 0.4 kept a 0.04 mm
+  // slice of its island there).
+  const double z0 = box.min.z <= -b.d.print.T + 1e-3 ? -b.top : box.min.z - drift;
+  clear({snap({box.min.x - drift, box.min.y - drift, z0}), snap(box.max + Vec3(drift))}, 6);
   std::vector<NodeP> trial{s.body};
   for (const Box3& c : cells)
     trial.push_back(csg::box_node({c.min.x, c.max.x, c.min.y, c.max.y, c.min.z, c.max.z}, kBesideWhy));
@@ -131,7 +136,7 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
     if (cut)
       cuts = {*cut};
     else
-      cuts = octants_clear(b, s, pieces.size(), island, kept, box);
+      cuts = octants_clear(b, s, pieces.size(), island, kept, box, drift);
     if (cuts.empty()) {
       b.note(patch_name(s.ref) + ": an island at x [" + fmt_len(box.min.x) + ", " + fmt_len(box.max.x) +
              "] is kept: its box overlaps the hinged part");

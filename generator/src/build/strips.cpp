@@ -76,6 +76,22 @@ std::vector<Ring> strip_cut(const NarrowPart& n, const ClipperLib::Paths& opened
   return out;
 }
 
+// Whether narrow part `n` touches two or more separate pieces of the traced material `opened`.
+bool bridges(const NarrowPart& n, const ClipperLib::Paths& opened) {
+  const ClipperLib::Paths near = offset({to_path(n.ring)}, 0.002);
+  int touched = 0;
+  for (const ClipperLib::Path& piece : opened) {
+    if (!ClipperLib::Orientation(piece)) continue;  // a hole of a piece, not a piece
+    ClipperLib::Clipper c;
+    c.AddPaths(near, ClipperLib::ptSubject, true);
+    c.AddPath(piece, ClipperLib::ptClip, true);
+    ClipperLib::Paths both;
+    c.Execute(ClipperLib::ctIntersection, both, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    if (!both.empty() && ++touched == 2) return true;
+  }
+  return false;
+}
+
 // Thin rectangles along every hinge gap's centre line where it is a hinge (what the printability
 // check samples): a narrow part across one may be a hinge piece a nozzle long, never cut.
 std::vector<Ring> hinge_lines(const Build& b) {
@@ -105,11 +121,16 @@ void remove_strips(Build& b) {
     // Below 0.01 mm² a slicer prints nothing of it and the printability check ignores it, but
     // one of half that may grow past 0.01 at other parameter values; a part around kept
     // material is no polygon to cut; a hinge is the fold check's to judge.
-    if (n.area < 0.005 || n.has_holes || overlaps(hinges, n.ring)) continue;
+    // Any bridge between two pieces of what a nozzle traces goes, however small: the slicer
+    // would print the pieces apart (held-out cow: a 0.6 mm² corner of a patch on a hair-thin neck).
+    if ((n.area < 0.005 && !bridges(n, opened)) || n.has_holes || overlaps(hinges, n.ring)) continue;
     // 3 mm: a wedge's tip slides along it as far as that across the ranges (1–2 mm left crumbs
     // on the grid test's designs). 1 µm into traced material, no more: where that is just a
-    // nozzle wide, a deeper bite would leave a new strip.
-    auto cut = strip_cut(n, opened, 3.0, 0.001);
+    // nozzle wide, a deeper bite would leave a new strip. Where that reach would ring a small
+    // piece of traced material (no polygon without holes then), it reaches less far.
+    std::vector<Ring> cut;
+    for (const double reach : {3.0, 1.0, 0.3})
+      if (!(cut = strip_cut(n, opened, reach, 0.001)).empty()) break;
     if (cut.empty()) continue;
     for (size_t i = 0; i < b.prog.patches.size(); ++i)
       if (overlaps(shadows[i], n.ring)) cuts[i].insert(cuts[i].end(), cut.begin(), cut.end());

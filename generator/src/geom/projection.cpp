@@ -11,6 +11,19 @@ namespace popup90 {
 
 namespace {
 uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+
+ClipperLib::Path to_path(const Ring& r) {
+  ClipperLib::Path p;
+  for (const auto& q : r)
+    p.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
+  return p;
+}
+
+Ring to_ring(const ClipperLib::Path& p) {
+  Ring r;
+  for (const auto& q : p) r.push_back({q.X / kClipperUnitsPerMm, q.Y / kClipperUnitsPerMm});
+  return r;
+}
 }  // namespace
 
 std::vector<Ring> project_up(const Mesh& m, double clean) {
@@ -60,26 +73,26 @@ std::vector<Ring> project_up(const Mesh& m, double clean) {
   c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   if (clean > 0) ClipperLib::CleanPolygons(out, clean * kClipperUnitsPerMm);
   std::vector<Ring> rings;
-  for (const auto& p : out) {
-    Ring r;
-    for (const auto& q : p) r.push_back({q.X / kClipperUnitsPerMm, q.Y / kClipperUnitsPerMm});
-    rings.push_back(std::move(r));
-  }
+  for (const auto& p : out) rings.push_back(to_ring(p));
   return rings;
+}
+
+std::vector<Ring> filled_union(const std::vector<Ring>& rings) {
+  ClipperLib::Clipper c;
+  for (const Ring& r : rings) c.AddPath(to_path(r), ClipperLib::ptSubject, true);
+  ClipperLib::Paths all;
+  c.Execute(ClipperLib::ctUnion, all, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  std::vector<Ring> out;
+  for (const auto& p : all)
+    if (ClipperLib::Orientation(p)) out.push_back(to_ring(p));
+  return out;
 }
 
 std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
                                                         double y1) {
-  auto pt = [](double x, double y) {
-    return ClipperLib::IntPoint(std::llround(x * kClipperUnitsPerMm), std::llround(y * kClipperUnitsPerMm));
-  };
   ClipperLib::Clipper c;
-  for (const Ring& r : rings) {
-    ClipperLib::Path p;
-    for (const auto& q : r) p.push_back(pt(q[0], q[1]));
-    c.AddPath(p, ClipperLib::ptSubject, true);
-  }
-  c.AddPath({pt(x0, y0), pt(x1, y0), pt(x1, y1), pt(x0, y1)}, ClipperLib::ptClip, true);
+  for (const Ring& r : rings) c.AddPath(to_path(r), ClipperLib::ptSubject, true);
+  c.AddPath(to_path({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}), ClipperLib::ptClip, true);
   ClipperLib::Paths in;
   c.Execute(ClipperLib::ctIntersection, in, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   std::vector<std::pair<double, double>> iv;
@@ -104,38 +117,44 @@ NarrowParts narrow_parts(const std::vector<Ring>& top, double width) {
   using namespace ClipperLib;
   // United first: the rings may overlap (the shadows of several solids).
   Clipper all;
-  for (const Ring& ring : top) {
-    Path pth;
-    for (const auto& q : ring)
-      pth.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
-    all.AddPath(pth, ptSubject, true);
-  }
+  for (const Ring& ring : top) all.AddPath(to_path(ring), ptSubject, true);
   Paths view;
   all.Execute(ctUnion, view, pftNonZero, pftNonZero);
+  // Cleaned as a slicer cleans a slice: hairs thinner than 2 kSliceHair go (an opening) and cracks
+  // narrower than 2 kSliceClosing close (a closing, as PrusaSlicer's slice_closing_radius does).
+  // The STL's float rounding leaves both where it turns a sliver of an up-facing surface over: a
+  // crack made the material on one side of it a 0.3 mm² "strip" of its own (bunny g_f 0.55), a
+  // hair along a wedge's tip made the tip look 2.7 mm long (torus g_f 0.6).
+  auto grow = [](const Paths& in, double d) {
+    ClipperOffset off(4.0, 0.001 * kClipperUnitsPerMm);
+    off.AddPaths(in, jtMiter, etClosedPolygon);
+    Paths out;
+    off.Execute(out, d * kClipperUnitsPerMm);
+    return out;
+  };
+  view = grow(grow(view, -kSliceHair), kSliceHair);
+  view = grow(grow(view, kSliceClosing), -kSliceClosing);
   // A strip exactly `width` wide is not narrower (the constraints' sliver rule allows it): the
   // opening is 1 µm narrower, or the shrinking would erase it.
-  const double half = (width - 0.001) / 2 * kClipperUnitsPerMm;
-  Paths shrunk, opened;
-  ClipperOffset in(4.0, 0.001 * kClipperUnitsPerMm), out(4.0, 0.001 * kClipperUnitsPerMm);
-  in.AddPaths(view, jtMiter, etClosedPolygon);
-  in.Execute(shrunk, -half);
-  out.AddPaths(shrunk, jtMiter, etClosedPolygon);
-  out.Execute(opened, half);
+  const double half = (width - 0.001) / 2;
+  const Paths opened = grow(grow(view, -half), half);
   Clipper diff;
   diff.AddPaths(view, ptSubject, true);
   diff.AddPaths(opened, ptClip, true);
+  Paths lost_paths;
+  diff.Execute(ctDifference, lost_paths, pftNonZero, pftNonZero);
+  // What it loses, without the skin of the outline's facets that no opening gives back exactly
+  // (a tip's skin along a trimmed edge made the tip look 1.9 mm long: torus g 0.6).
+  Clipper skinless;
+  skinless.AddPaths(grow(grow(lost_paths, -kSliceHair), kSliceHair), ptSubject, true);
   PolyTree lost;
-  diff.Execute(ctDifference, lost, pftNonZero, pftNonZero);
+  skinless.Execute(ctUnion, lost, pftNonZero, pftNonZero);
   auto outers = [](const Paths& ps) {
     return std::count_if(ps.begin(), ps.end(), [](const Path& q) { return Orientation(q); });
   };
   NarrowParts r;
   r.bridges = outers(opened) > outers(view);
-  for (const Path& q : opened) {
-    Ring ring;
-    for (const auto& pt : q) ring.push_back({pt.X / kClipperUnitsPerMm, pt.Y / kClipperUnitsPerMm});
-    r.opened.push_back(std::move(ring));
-  }
+  for (const Path& q : opened) r.opened.push_back(to_ring(q));
   const double mm2 = kClipperUnitsPerMm * kClipperUnitsPerMm;
   // Outer rings are the tree's even-depth nodes; their children are holes.
   std::vector<const PolyNode*> todo(lost.Childs.begin(), lost.Childs.end());

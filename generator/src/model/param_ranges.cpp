@@ -82,4 +82,16 @@ ParamRanges param_ranges(const Design& d, bool has_target) {
   return r;
 }
 
+std::vector<PrintParams> range_corners(const PrintParams& design, const ParamRanges& r) {
+  std::vector<PrintParams> out;
+  for (const bool T_lo : {true, false})
+    for (const bool g_lo : {true, false}) {
+      PrintParams p = design;
+      p.T = T_lo ? r.T.lo : r.T.hi, p.T_f = T_lo ? r.T_f.lo : r.T_f.hi;
+      p.g = g_lo ? r.g.lo : r.g.hi, p.g_f = g_lo ? r.g_f.lo : r.g_f.hi;
+      out.push_back(p);
+    }
+  return out;
+}
+
 }  // namespace popup90

@@ -362,9 +362,14 @@ NativeEngine::NativeEngine(const PrintParams& params, const Mesh* target) : st_(
 }
 NativeEngine::~NativeEngine() = default;
 
+namespace {
+bool same_values(const PrintParams& p, const PrintParams& q) {
+  return p.T == q.T && p.T_f == q.T_f && p.g == q.g && p.g_f == q.g_f;
+}
+}  // namespace
+
 bool NativeEngine::serves(const PrintParams& p, const Mesh* target) const {
-  const PrintParams& q = st_->params;
-  if (p.T != q.T || p.T_f != q.T_f || p.g != q.g || p.g_f != q.g_f) return false;
+  if (!same_values(p, st_->params)) return false;
   if (!target) return !st_->has_target;
   return st_->has_target && target->vertices == st_->target_mesh.vertices &&
          target->triangles == st_->target_mesh.triangles;
@@ -372,7 +377,17 @@ bool NativeEngine::serves(const PrintParams& p, const Mesh* target) const {
 
 size_t NativeEngine::computed() const { return st_->computed; }
 
+NativeEngine& NativeEngine::at(const PrintParams& p) {
+  if (same_values(p, st_->params)) return *this;
+  for (const auto& e : others_)
+    if (same_values(p, e->st_->params)) return *e;
+  others_.push_back(std::make_unique<NativeEngine>(p, st_->has_target ? &st_->target_mesh : nullptr));
+  if (!planned_.empty()) others_.back()->plan_target(planned_);
+  return *others_.back();
+}
+
 size_t NativeEngine::forget_unused() {
+  others_.clear();  // asked for by one build only
   std::erase_if(st_->cache, [&](const auto& kv) { return kv.second.used < st_->round; });
   st_->round++;
   return st_->cache.size();
@@ -542,11 +557,26 @@ ESM NativeEngine::State::compute(Request& rq, const csg::Node& n) {
       PMP::transform(pose_transform(n.kind, n.pivot, n.op == Op::to_folded), r);
       break;
     case Op::outline_cut: {
-      for (const auto& ring : outline_rings(rq, n)) {
-        if (!ClipperLib::Orientation(ring) || ring.size() < 3) continue;  // holes are filled
-        const ESM pr =
-            prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
-        r = boolean(r, pr, Bool::unite);
+      // As OpenSCAD extrudes the 2D shape: a hole the fill polygons leave stays a hole (where the
+      // builder's fill misses one at these values, this engine shows the floating material too).
+      auto extrude = [&](const ClipperLib::Path& ring) {
+        return prism(from_path(ring), -p.T - 1, n.top, [](double u, double v, double w) { return P3(u, v, w); });
+      };
+      ClipperLib::Clipper c;
+      c.AddPaths(outline_rings(rq, n), ClipperLib::ptSubject, true);
+      ClipperLib::PolyTree tree;
+      c.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      std::vector<const ClipperLib::PolyNode*> outers(tree.Childs.begin(), tree.Childs.end());
+      while (!outers.empty()) {
+        const ClipperLib::PolyNode* o = outers.back();
+        outers.pop_back();
+        if (o->Contour.size() < 3) continue;
+        ESM part = extrude(o->Contour);
+        for (const ClipperLib::PolyNode* h : o->Childs) {
+          if (h->Contour.size() >= 3) part = boolean(part, extrude(h->Contour), Bool::subtract);
+          outers.insert(outers.end(), h->Childs.begin(), h->Childs.end());  // islands in the hole
+        }
+        r = boolean(r, part, Bool::unite);
       }
       break;
     }
@@ -566,6 +596,7 @@ Solid NativeEngine::eval(const csg::Program& prog, const csg::NodeP& n) {
 }
 
 void NativeEngine::plan_target(const std::vector<csg::Interval>& x_ranges) {
+  planned_ = x_ranges;
   if (!st_->has_target) return;
   std::vector<State::Range> rs;
   for (const auto& [x0, x1] : x_ranges) rs.push_back(State::range_of(x0, x1));

@@ -105,8 +105,7 @@ Verification verify(const Prepared& p, const FoldCheckOptions& o) {
   return v;
 }
 
-std::vector<RangeSample> verify_ranges(const Prepared& p, Progress* progress) {
-  Progress& pr = or_silent(progress);
+std::vector<RangeSample> range_samples(const Prepared& p) {
   const PrintParams& d = p.design.print;
   const ParamRanges& r = p.program.ranges;
   const std::pair<const char*, std::pair<double PrintParams::*, const ParamRange*>> params[] = {
@@ -118,21 +117,21 @@ std::vector<RangeSample> verify_ranges(const Prepared& p, Progress* progress) {
   for (const auto& [name, pm] : params) {
     for (const double v : pm.second->values()) {
       if (std::abs(v - d.*pm.first) < 1e-9) continue;
-      RangeSample s{std::string(name) + " = " + fmt_len(v), d, {}, {}};
+      RangeSample s{std::string(name) + " = " + fmt_len(v), d, false, {}, {}};
       s.params.*pm.first = v;
       out.push_back(s);
     }
   }
-  auto ends = [&](const char* what, bool T_lo, bool g_lo) {
-    RangeSample s{what, d, {}, {}};
-    s.params.T = T_lo ? r.T.lo : r.T.hi, s.params.T_f = T_lo ? r.T_f.lo : r.T_f.hi;
-    s.params.g = g_lo ? r.g.lo : r.g.hi, s.params.g_f = g_lo ? r.g_f.lo : r.g_f.hi;
-    out.push_back(s);
-  };
-  ends("every parameter at its low end", true, true);
-  ends("every parameter at its high end", false, false);
-  ends("T, T_f low; g, g_f high", true, false);
-  ends("T, T_f high; g, g_f low", false, true);
+  const char* corners[] = {"every parameter at its low end", "T, T_f low; g, g_f high", "T, T_f high; g, g_f low",
+                           "every parameter at its high end"};
+  const std::vector<PrintParams> at = range_corners(d, r);
+  for (size_t i = 0; i < at.size(); ++i) out.push_back({corners[i], at[i], true, {}, {}});
+  return out;
+}
+
+std::vector<RangeSample> verify_ranges(const Prepared& p, Progress* progress) {
+  Progress& pr = or_silent(progress);
+  std::vector<RangeSample> out = range_samples(p);
   const Mesh* target = p.target ? &*p.target : nullptr;
   for (size_t i = 0; i < out.size(); ++i) {
     RangeSample& s = out[i];

@@ -17,9 +17,19 @@ std::vector<Ring> project_up(const Mesh& m, double clean = 0);
 
 constexpr double kClipperUnitsPerMm = 1e6;
 
+// The union of `rings` (any orientation, overlapping) as its outer boundaries, counter-clockwise:
+// holes of the union are filled.
+std::vector<Ring> filled_union(const std::vector<Ring>& rings);
+
 // The x intervals (merged) where the shadow `rings` covers the strip x [x0, x1] × y [y0, y1].
 std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
                                                         double y1);
+
+// A top view is cleaned before it is measured, as a slicer cleans each slice: hairs thinner than
+// twice kSliceHair and cracks narrower than twice kSliceClosing (PrusaSlicer's
+// slice_closing_radius) are no material and no gap of the print (mm).
+constexpr double kSliceHair = 0.005;
+constexpr double kSliceClosing = 0.049;
 
 // What of a top view (rings as project_up gives them, of one solid or several, overlapping) is narrower than `width`:
 // the parts its morphological opening (shrunk by half the width, grown back, mitred, so square and obtuse corners come

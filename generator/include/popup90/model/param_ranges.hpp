@@ -26,4 +26,8 @@ struct ParamRanges {
 // design's value, at which a design constraint (popup90 check) fails.
 ParamRanges param_ranges(const Design& d, bool has_target);
 
+// The corners of the ranges: every parameter at its low end, T and T_f low with g and g_f
+// high, the reverse, and every one at its high end (the other print values from `design`).
+std::vector<PrintParams> range_corners(const PrintParams& design, const ParamRanges& r);
+
 }  // namespace popup90

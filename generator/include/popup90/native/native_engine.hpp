@@ -65,12 +65,15 @@ class NativeEngine final : public csg::Geometry {
                    const Box3& box) override;
   std::vector<Ring> shadow(const csg::Program& prog, const csg::NodeP& n) override;
   std::vector<Ring> outline_holes(const csg::Program& prog, const csg::NodeP& outline_cut, double grow) override;
+  NativeEngine& at(const PrintParams& p) override;
 
   struct State;
 
  private:
   std::unique_ptr<State> st_;
   std::string print_note_;
+  std::vector<csg::Interval> planned_;                 // plan_target's ranges, for at()
+  std::vector<std::unique_ptr<NativeEngine>> others_;  // at(): engines at other values
 };
 
 }  // namespace popup90

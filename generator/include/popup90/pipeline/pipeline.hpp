@@ -126,9 +126,12 @@ Verification verify(const Prepared& p, const FoldCheckOptions& o = {});
 struct RangeSample {
   std::string what;  // "T = 1.8", "every parameter at its low end"
   PrintParams params;
-  MeshReport mesh;  // the stored print
+  bool corner = false;  // every parameter at an end of its range (else one moved alone)
+  MeshReport mesh;      // the stored print
   Printability print;
 };
+// The samples, not yet rendered (mesh and print empty).
+std::vector<RangeSample> range_samples(const Prepared& p);
 std::vector<RangeSample> verify_ranges(const Prepared& p, Progress* progress = nullptr);
 
 // Parses "NAME=VALUE" -D definitions: print parameters go to `overrides`, all are passed on.
