@@ -20,13 +20,14 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   # The fold check of every example (and of the bunny, torus and tower at other g_f), the
   # openscad/wasm agreement, the README tutorial, the Customizer grids, the (T, g_f) sweeps, the
-  # 500-component design, the 1M-triangle target, the comparison with the prototype's print and
-  # the slicer run unsanitized above; under the sanitizers they would take most of CI's time (the
-  # tutorial alone 318 s, 500 components 211 s, the prototype's bunny 74 s) for code the other
-  # tests cover (verify.caught, verify.printability, unit.edit, watch, render.*, targets.native,
-  # fuzz_layout).
-  ctest --test-dir build-asan -j "$(nproc)" --output-on-failure --no-tests=error \
-    -E "verify.examples|verify.narrow_gap|verify.deterministic|targets.engines|tutorial|customizer|sweep|limits.components|limits.fine_target|reference.prototype_bunny|outputs.slicer"
+  # 500-component design, the fine target, the comparison with the prototype's print, the
+  # slicer, the golden files, byte-reproducibility and the repair of libcgal-demo's dirty meshes
+  # (CGAL's autorefinement and alpha wrap: 82 s) run unsanitized above; under the sanitizers they
+  # would take most of CI's time (the tutorial alone 318 s, 500 components 211 s, the prototype's
+  # bunny 74 s) for code the other tests cover (verify.caught, verify.printability, unit.edit,
+  # watch, render.*, targets.native, unit.target, the bad-input corpus, fuzz_layout).
+  ctest --test-dir build-asan -j "$(nproc)" --output-on-failure --no-tests=error -LE long \
+    -E "verify.examples|verify.narrow_gap|verify.deterministic|targets.engines|targets.repair|tutorial|customizer|sweep|limits.components|limits.fine_target|reference.prototype_bunny|outputs.slicer|golden|files.reproducible"
   exit
 fi
 bash scripts/build.sh

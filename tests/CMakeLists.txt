@@ -40,7 +40,7 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "outputs.report_target|outputs: the report of a target*" "outputs.previews|outputs: PNG previews*"
              "bad_inputs|bad inputs: every case*"
              "golden|golden: every example*" "files.concurrent_edits|files: two edits*" "files.concurrent_renders|files: renders into one folder*"
-             "files.signals|files: SIGTERM*" "files.reproducible|files: outputs are the same bytes*" "limits.components|limits: 500 components*" "limits.fine_target|limits: a target of a million*" "limits.triangles|limits: a target of more than*"
+             "files.signals|files: SIGTERM*" "files.reproducible|files: outputs are the same bytes*" "limits.components|limits: 500 components*" "limits.fine_target|limits: a target of 300 thousand*" "limits.triangles|limits: a target of more than*"
              "tutorial|design loop: the README tutorial*" "watch|design loop: watch*"
              "customizer.bunny|customizer: the bunny*" "customizer.torus|customizer: the torus*" "customizer.double_torus|customizer: the double torus*"
              "customizer.tower|customizer: the tower*" "customizer.reference|customizer: the authors'*" "customizer.openscad|customizer: openscad*" "customizer.cli|customizer: popup90 verify*"
@@ -56,8 +56,9 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_${name})
 endforeach()
 
-# The whole Customizer grid of every target example rendered by Debian's openscad (2021.01, CGAL:
-# ~15 s a render, ~25 min in all): `ctest -L long`; scripts/test.sh leaves them out.
+# Long tests (`ctest -L long`; scripts/test.sh leaves them out): the whole Customizer grid of every
+# target example rendered by Debian's openscad (2021.01, CGAL: ~15 s a render, ~25 min in all),
+# and a target at the 1M-triangle limit.
 foreach(pair "bunny|the bunny" "torus|the torus" "double_torus|the double torus" "tower|the tower" "reference|the authors'")
   string(REPLACE "|" ";" pair ${pair})
   list(GET pair 0 name)
@@ -68,6 +69,9 @@ foreach(pair "bunny|the bunny" "torus|the torus" "double_torus|the double torus"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_${name})
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_${name})
 endforeach()
+add_test(NAME e2e.long.fine_target_1m COMMAND popup90_e2e "--test-case=limits (long): a target of a million*")
+set_tests_properties(e2e.long.fine_target_1m PROPERTIES LABELS long WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_fine)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_fine)
 
 # The layering of generator/ (tests/layers.cmake): no include from a lower layer into a higher one.
 add_test(NAME lint.layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)

@@ -118,12 +118,11 @@ TEST_CASE("customizer: the authors' bunny layout holds at every slider value") {
 }
 
 // The maker's way with Debian's openscad (2021.01, CGAL): in every run, the corners of the bunny's
-// and the torus's ranges (the bunny at T = 1.8 came out in two pieces before its decisions were
-// made to hold across the range; the torus with every parameter low left a ring inside its hole);
-// the whole grid of every example in the long tests (ctest -L long, ~25 min).
+// ranges (it came out in two pieces at T = 1.8 before its decisions were made to hold across the
+// range); the whole grid of every example in the long tests (ctest -L long, ~25 min: the torus
+// with every parameter low left a ring inside its hole there).
 TEST_CASE("customizer: openscad renders the corners of the ranges in one piece, and refuses outside") {
-  for (const std::string name : {"bunny", "torus"})
-    render_samples("customizer_" + name, prepare(example(name)), example(name), find_openscad(""), true);
+  render_samples("customizer_bunny", prepare(example("bunny")), example("bunny"), find_openscad(""), true);
   // Outside the slider's range the render stops, saying where the file stops and why.
   const fs::path out = fs::absolute("customizer_bunny");
   const OpenscadRun bad =

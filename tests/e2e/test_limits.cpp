@@ -77,23 +77,29 @@ TEST_CASE("limits: 500 components are generated and rendered") {
   CHECK(m.bbox.max.x - m.bbox.min.x == doctest::Approx(2510));
 }
 
-TEST_CASE("limits: a target of a million triangles is simplified and renders") {
-  write_rippled_torus("fine.stl", 500);
-  REQUIRE(analyze(read_stl("fine.stl")).triangles == 1000000);
+namespace {
+// A rippled torus of 4 n² triangles through init --size 90, one add --on base and a native render:
+// simplified to 90k-100k triangles, the surface moved 0 < d <= 0.05 mm, one closed manifold piece
+// on the bed, and the report says so.
+void fine_target(int n) {
+  write_rippled_torus("fine.stl", n);
+  const std::string count = std::to_string(4 * n * n);
+  REQUIRE(std::to_string(analyze(read_stl("fine.stl")).triangles) == count);
   fs::remove("fine.popup.json");
   const Cmd init = run(std::string(POPUP90_BIN) + " init --target fine.stl --size 90 -o fine.popup.json");
   INFO(init.out);
   REQUIRE(init.rc == 0);
   // "simplified from 1000000 to N triangles (...), surface moved at most D mm"
-  const auto at = init.out.find("simplified from 1000000 to ");
+  const std::string said = "simplified from " + count + " to ";
+  const auto at = init.out.find(said);
   REQUIRE(at != std::string::npos);
-  const size_t kept = std::stoul(init.out.substr(at + 27));
+  const size_t kept = std::stoul(init.out.substr(at + said.size()));
   CHECK(kept <= 100000);
   CHECK(kept >= 90000);
   const auto moved = init.out.find("surface moved at most ", at);
   REQUIRE(moved != std::string::npos);
   const double d = std::stod(init.out.substr(moved + 22));
-  MESSAGE("1M triangles simplified to " << kept << ", surface moved at most " << d << " mm");
+  MESSAGE(count << " triangles simplified to " << kept << ", surface moved at most " << d << " mm");
   CHECK(d <= 0.05);
   CHECK(d > 0);
   const Cmd add = run(std::string(POPUP90_BIN) + " add fine.popup.json --on base");
@@ -107,9 +113,14 @@ TEST_CASE("limits: a target of a million triangles is simplified and renders") {
   CHECK_MESSAGE(m.closed_manifold(), m.summary());
   CHECK(m.components == 1);
   CHECK(std::abs(m.bbox.min.z) < 1e-5);
-  // The report says it too.
-  CHECK(read_text_file("fine_out/fine.report.md").find("simplified from 1000000 to") != std::string::npos);
+  CHECK(read_text_file("fine_out/fine.report.md").find(said) != std::string::npos);
 }
+}  // namespace
+
+// Every run at 300k triangles (simplified, as above 200k); the limit itself, 1M, in the long
+// tests (ctest -L long, 80 s; its time and memory are bench/RESULTS.md's fine rows).
+TEST_CASE("limits: a target of 300 thousand triangles is simplified and renders") { fine_target(274); }
+TEST_CASE("limits (long): a target of a million triangles is simplified and renders") { fine_target(500); }
 
 TEST_CASE("limits: a target of more than a million triangles is refused with its count and what to do") {
   // Binary STL: a million and one tiny triangles (only their number matters).

@@ -120,10 +120,11 @@ void assemble(Build& b, csg::PatchSolid& s, bool final) {
           }
           fill = filled_union(fill);
         }
-        cut = csg::outline_cut(band, outline, b.top,
-                               "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
-                                   (fill.empty() ? "" : ", holes filled (decided at g = " + fmt_len(b.d.print.g) + ")"),
-                               fill);
+        cut = csg::outline_cut(
+            band, outline, b.top,
+            "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
+                (fill.empty() ? "" : ", holes filled (decided at this file's values and the ranges' corners)"),
+            fill);
       }
       parts.push_back(cut);
       continue;
