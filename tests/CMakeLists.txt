@@ -64,7 +64,7 @@ foreach(pair "bunny|the bunny" "torus|the torus" "double_torus|the double torus"
   list(GET pair 0 name)
   list(GET pair 1 filter)
   add_test(NAME e2e.long.customizer_openscad.${name}
-           COMMAND popup90_e2e "--test-case=customizer (long): openscad 2021.01, ${filter}*")
+           COMMAND popup90_e2e "--test-case=customizer (long): openscad 2021.01 renders ${filter}*")
   set_tests_properties(e2e.long.customizer_openscad.${name} PROPERTIES LABELS long
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_${name})
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_${name})

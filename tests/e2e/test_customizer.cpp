@@ -132,13 +132,19 @@ TEST_CASE("customizer: openscad renders the corners of the ranges in one piece, 
   CHECK(!fs::exists(out / "bad.stl"));
 }
 
-TEST_CASE("customizer (long): openscad 2021.01, the bunny at every slider value") { openscad_grid(example("bunny")); }
-TEST_CASE("customizer (long): openscad 2021.01, the torus at every slider value") { openscad_grid(example("torus")); }
-TEST_CASE("customizer (long): openscad 2021.01, the double torus at every slider value") {
+TEST_CASE("customizer (long): openscad 2021.01 renders the bunny at every slider value") {
+  openscad_grid(example("bunny"));
+}
+TEST_CASE("customizer (long): openscad 2021.01 renders the torus at every slider value") {
+  openscad_grid(example("torus"));
+}
+TEST_CASE("customizer (long): openscad 2021.01 renders the double torus at every slider value") {
   openscad_grid(example("double-torus"));
 }
-TEST_CASE("customizer (long): openscad 2021.01, the tower at every slider value") { openscad_grid(example("tower")); }
-TEST_CASE("customizer (long): openscad 2021.01, the authors' bunny layout at every slider value") {
+TEST_CASE("customizer (long): openscad 2021.01 renders the tower at every slider value") {
+  openscad_grid(example("tower"));
+}
+TEST_CASE("customizer (long): openscad 2021.01 renders the authors' bunny layout at every slider value") {
   openscad_grid(reference_design());
 }
 
