@@ -75,3 +75,8 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/e2e_long_fine)
 
 # The layering of generator/ (tests/layers.cmake): no include from a lower layer into a higher one.
 add_test(NAME lint.layers COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+
+# A --test-case filter that matches nothing runs no test and doctest still exits 0 (it hid the
+# long tests' first run): such a run fails.
+get_property(all_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${all_tests} PROPERTIES FAIL_REGULAR_EXPRESSION "\\[doctest\\] test cases: +0 [|]")
