@@ -107,15 +107,17 @@ void assemble(Build& b, csg::PatchSolid& s, bool final) {
       if (!cut) {
         // Grown into the ring (which is cut anyway) by 0.02 mm, as another engine's offset of the
         // same outline differs by its rounding, and by as much as the hole grows where g is smaller.
-        const double grow = 0.02 + (b.d.print.g - b.prog.ranges.g.lo);
         const NodeP trial = csg::outline_cut(band, outline, b.top, "");
-        std::vector<Ring> fill = b.geo->outline_holes(b.prog, trial, grow);
+        auto holes_at = [&](const PrintParams& q) {
+          return b.geo->at(q).outline_holes(b.prog, trial, 0.02 + (q.g - b.prog.ranges.g.lo));
+        };
+        std::vector<Ring> fill = holes_at(b.d.print);
         // The hole moves with T and g_f too (they change the trimmed patches' outline: by 2 mm
         // where the target meets a patch at a shallow angle): the holes at the corners of the
         // ranges are filled as well (the outline does not depend on T_f; g is in the growth).
         if (!fill.empty()) {
           for (const PrintParams& q : range_corners(b.d.print, b.prog.ranges)) {
-            const auto more = b.geo->at(q).outline_holes(b.prog, trial, 0.02 + (q.g - b.prog.ranges.g.lo));
+            const auto more = holes_at(q);
             fill.insert(fill.end(), more.begin(), more.end());
           }
           fill = filled_union(fill);
