@@ -96,11 +96,11 @@ TEST_CASE("the generated .scad keeps the CSG readable: target(), named trimming 
   CHECK(fs::exists(out / "bunny.target.stl"));
   CHECK(fs::exists(out / "popup90.scad"));
   const std::string scad = read_text_file((out / "bunny.scad").string());
-  for (const char* s :
-       {"module target() import(\"bunny.target.stl\"", "module trimmed_1_vertical()", "module sweep_1_vertical()",
-        "module patch_1_vertical()", "p90_outline_cut(x=[", " - $g", "hinge=[$g_f, $g_f / 2]", "block of component",
-        "fallback to the rectangle", "island: not connected to the concave hinge", "T = 2; // [",
-        "theta = 90; // [90:1:180]", "part = \"print\"; // [print, folded, animation]"})
+  for (const char* s : {"module target() import(\"bunny.target.stl\"", "module trimmed_1_vertical()",
+                        "module sweep_1_vertical()", "module patch_1_vertical()", "p90_outline_cut(x=[", " - $g",
+                        "hinge=[$g_f, $g_f / 2]", "block of component", "concave hinge web, where its body meets it",
+                        "no web here: its gap left empty", "island: not connected to the concave hinge", "T = 2; // [",
+                        "theta = 90; // [90:1:180]", "part = \"print\"; // [print, folded, animation]"})
     CHECK_MESSAGE(scad.find(s) != std::string::npos, "missing: " << std::string(s));
   // Lengths that depend on the parameters are expressions: no patch call bakes T, T_f or g_f.
   CHECK(scad.find("z=[-0.2") == std::string::npos);

@@ -1,9 +1,12 @@
 // The fold check (popup90 verify): the shipped examples fold from 180° to 90° without collisions,
 // and a body forced into a neighbour is caught at the angle it starts to cross.
+#include <functional>
+
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
 #include "popup90/verify/fold_check.hpp"
+#include "popup90/verify/printability.hpp"
 
 using namespace popup90;
 using namespace popup90::test;
@@ -11,16 +14,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// An axis-aligned box as 12 outward triangles, its corners placed by `place`.
+void add_box(
+    Mesh& m, Vec3 lo, Vec3 hi, const std::function<Vec3(const Vec3&)>& place = [](const Vec3& v) { return v; }) {
+  const auto n = static_cast<uint32_t>(m.vertices.size());
+  for (int c = 0; c < 8; ++c)
+    m.vertices.push_back(place({(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z}));
+  // Outward-facing triangles of the unit cube's corners (bit 0: x, bit 1: y, bit 2: z).
+  const uint32_t f[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                             {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& t : f) m.triangles.push_back({n + t[0], n + t[1], n + t[2]});
+}
+
 // A box given in the 90° frame, laid into the flat frame of patch `r` (as its body would be).
 Mesh box_in_flat_frame(const Kinematics& k, PatchRef r, Vec3 lo, Vec3 hi) {
   Mesh m;
   const Pose to_flat = k.pose(r, 180.0);
-  for (int c = 0; c < 8; ++c)
-    m.vertices.push_back(to_flat.apply({(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z}));
-  // Outward-facing triangles of the unit cube's corners (bit 0: x, bit 1: y, bit 2: z).
-  const uint32_t f[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                             {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  for (const auto& t : f) m.triangles.push_back({t[0], t[1], t[2]});
+  add_box(m, lo, hi, [&](const Vec3& v) { return to_flat.apply(v); });
   return m;
 }
 
@@ -69,10 +79,9 @@ TEST_CASE("verify: printability measures the hinge webs and catches a strip thin
 }
 
 TEST_CASE("verify: printability holds for a hinge gap below the nozzle where the target trims the body away") {
-  // The torus ring leaves its patches' convex fold bare over x 18..36: there the hinge web stands
-  // alone. With g_f = 0.2 < nozzle 0.4 it is widened to a nozzle on each patch's side.
-  // The tower at 0.2 too: its rounded meshes have edges of zero length, which the fold check skips
-  // (CGAL's segment-triangle test asserted on them).
+  // The torus ring leaves its patches' convex fold bare over x 18..36: there no web is kept (it
+  // would stand alone, 0.2 mm wide with g_f = 0.2 < nozzle 0.4, and hang as a flap). The tower at 0.2 too: its rounded
+  // meshes have edges of zero length, which the fold check skips (CGAL's segment-triangle test asserted on them).
   for (const auto& c : {std::pair<std::string, double>{"torus", 0.2}, {"torus", 0.3}, {"tower", 0.2}}) {
     INFO(c.first << " at g_f " << c.second);
     Prepared p = prepare(example(c.first), {{"g_f", c.second}});
@@ -83,6 +92,46 @@ TEST_CASE("verify: printability holds for a hinge gap below the nozzle where the
     for (const auto& h : v.print.hinges)
       if (h.pieces) CHECK(h.thickness == doctest::Approx(0.2).epsilon(1e-4));
   }
+}
+
+TEST_CASE("verify: a hinge web has body on both sides, and a web beside nothing is caught as a flap") {
+  // Trimmed patches keep a web only where the bodies on both sides of its fold meet it.
+  for (const char* ex : {"torus", "bunny"}) {
+    CAPTURE(ex);
+    Prepared p = prepare(example(ex));
+    const Verification v = verify(p);
+    CHECK(v.print.ok());
+    for (const auto& h : v.print.hinges) {
+      CAPTURE(h.name);
+      CHECK(h.flap == 0);
+    }
+    if (std::string(ex) == "torus") {
+      // Component 1 spans x 18..82; the ring meets its folds over some 10-30 mm only.
+      for (size_t i = 1; i < v.print.hinges.size(); ++i) {
+        CAPTURE(v.print.hinges[i].name);
+        CHECK(v.print.hinges[i].length > 5);
+        CHECK(v.print.hinges[i].length < 40);
+      }
+    }
+  }
+  // A print whose wall stops 10 mm short of the end of the base fold's web: floor, web and wall
+  // as boxes in the print frame (bed at z = 0, the web at the top).
+  Prepared p = prepare(example("single"));
+  const PrintParams& q = p.design.print;
+  Mesh m;
+  const double h = q.g_f / 2;
+  add_box(m, {0, -30, 0}, {80, -h, q.T});
+  add_box(m, {0, -h, q.T - q.T_f}, {80, h, q.T});
+  add_box(m, {0, h, 0}, {70, 40, q.T});
+  const Printability pr = check_printability(p.kin, q, m);
+  REQUIRE(pr.hinges.size() >= 1);
+  CHECK(pr.hinges[0].name == "the base fold");
+  CHECK(pr.hinges[0].flap == doctest::Approx(10).epsilon(0.01));
+  bool caught = false;
+  for (const auto& s : pr.problems)
+    caught |=
+        s.find("the base fold: the hinge web at x [70") != std::string::npos && s.find("(a flap)") != std::string::npos;
+  CHECK(caught);
 }
 
 TEST_CASE("verify: the fold check does not depend on what the native engine evaluated before it") {

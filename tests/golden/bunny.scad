@@ -11,7 +11,7 @@
 // parameters default to this file's.
 //
 // Design: 7 components on a 100.0 x 76.0 x 46.0 mm base (width x wall height x floor depth)
-// popup90-hash: 83243f602d9b8a52
+// popup90-hash: ce1ab70d98f41e5d
 
 /* [Print parameters] */
 // Patch thickness T (mm)
@@ -103,7 +103,7 @@ module bunny_posed(theta) {
 // The target model, cleaned and placed by popup90 in the popped-up frame.
 module target() import("bunny.target.stl", convexity = 10);
 
-// Outline trimming of the horizontal patch of component 5: its slab at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 5: its slab at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_5_horizontal() {
   union() {
     intersection() {
@@ -113,14 +113,14 @@ module trimmed_5_horizontal() {
     }
     p90_pose("horizontal", [53.300048828125, -24.699951171875, 31.800048828125], 90) {
       union() {
-        p90_box(x=[53.300048828125, 66.400146484375], y=[7.09009765625 - $g_f, 7.11009765625], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625, 3.11009765625 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[53.300048828125, 66.400146484375], y=[7.09009765625 - $g_f, 7.11009765625], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625, 3.11009765625 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 7: its slab at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 7: its slab at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_7_horizontal() {
   union() {
     intersection() {
@@ -130,8 +130,8 @@ module trimmed_7_horizontal() {
     }
     p90_pose("horizontal", [67.10009765625, -14.60009765625, 36.39990234375], 90) {
       union() {
-        p90_box(x=[67.10009765625, 71.60009765625], y=[21.7898046875 - $g_f, 21.8098046875], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625, 12.109853515625 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[67.10009765625, 71.60009765625], y=[21.7898046875 - $g_f, 21.8098046875], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625, 12.109853515625 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
@@ -147,14 +147,6 @@ module sweep_4_vertical() {
   difference() {
     p90_box(x=[48.800048828125, 66.400146484375], y=[-47, -24.689951171875], z=[$g_f, 38.199951171875 - $g_f / 2]);  // sweep of the vertical patch toward the front
     p90_box(x=[53.280048828125 - $g, 66.420146484375 + $g], y=[-47, 0.01], z=[-0.01, 31.820048828125]);  // block of component 5: under its convex fold
-  }
-}
-
-// Relief of the vertical patch of component 4: its sweep region within the target.
-module relief_4_vertical() {
-  intersection() {
-    sweep_4_vertical();
-    target();
   }
 }
 
@@ -266,67 +258,93 @@ module sweep_4_horizontal() {
   }
 }
 
-// Outline trimming of the vertical patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_1_vertical() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("vertical", [10, -15, 0], 90)
-          p90_slab(x=[10, 40.39990234375], y=[-15, 45], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_1_vertical();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [10, -15, 0], 90)
+            p90_slab(x=[10, 40.39990234375], y=[-15, 45], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_1_vertical();
+        }
+        target();
       }
-      target();
+      p90_pose("vertical", [10, -15, 0], 90) {
+        union() {
+          p90_box(x=[9, 27.341698], y=[-16, -14.98 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[9, 14.418351], y=[44.98 - $g_f / 2, 46], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[30.666674, 41.39990234375], y=[44.98 - $g_f / 2, 46], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("vertical", [10, -15, 0], 90) {
       union() {
-        p90_box(x=[10, 40.39990234375], y=[-15.01, -14.99 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[10, 40.39990234375], y=[44.99 - $g_f / 2, 45.01], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[27.341698, 40.39990234375], y=[-15.01, -14.99 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[14.418351, 30.666674], y=[44.99 - $g_f / 2, 45.01], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_1_horizontal() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("horizontal", [10, 0, 60], 90)
-          p90_slab(x=[10, 40.39990234375], y=[60, 45], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_1_horizontal();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("horizontal", [10, 0, 60], 90)
+            p90_slab(x=[10, 40.39990234375], y=[60, 45], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_1_horizontal();
+        }
+        target();
       }
-      target();
+      p90_pose("horizontal", [10, 0, 60], 90) {
+        union() {
+          p90_box(x=[9, 19.564963], y=[59.98 - $g_f, 61], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[26.212437, 41.39990234375], y=[59.98 - $g_f, 61], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[9, 14.418351], y=[44, 45.02 + $g_f / 2], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[30.666674, 41.39990234375], y=[44, 45.02 + $g_f / 2], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("horizontal", [10, 0, 60], 90) {
       union() {
-        p90_box(x=[10, 40.39990234375], y=[59.99 - $g_f, 60.01], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[10, 40.39990234375], y=[44.99, 45.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[19.564963, 26.212437], y=[59.99 - $g_f, 60.01], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[14.418351, 30.666674], y=[44.99, 45.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 3 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 3 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_3_vertical() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("vertical", [41.199951171875, -22.10009765625, 0], 90)
-          p90_slab(x=[41.199951171875, 48.099853515625], y=[-22.10009765625, 18.099853515625], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_3_vertical();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [41.199951171875, -22.10009765625, 0], 90)
+            p90_slab(x=[41.199951171875, 48.099853515625], y=[-22.10009765625, 18.099853515625], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_3_vertical();
+        }
+        target();
       }
-      target();
+      p90_pose("vertical", [41.199951171875, -22.10009765625, 0], 90) {
+        union() {
+          p90_box(x=[42.459769, 49.099853515625], y=[-23.10009765625, -22.08009765625 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("vertical", [41.199951171875, -22.10009765625, 0], 90) {
       union() {
-        p90_box(x=[41.199951171875, 48.099853515625], y=[-22.11009765625, -22.09009765625 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625 - $g_f / 2, 18.109853515625], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[41.199951171875, 42.459769], y=[-22.11009765625, -22.09009765625 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625 - $g_f / 2, 18.109853515625], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 3 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 3 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_3_horizontal() {
   union() {
     intersection() {
@@ -339,14 +357,41 @@ module trimmed_3_horizontal() {
     }
     p90_pose("horizontal", [41.199951171875, 0, 40.199951171875], 90) {
       union() {
-        p90_box(x=[41.199951171875, 48.099853515625], y=[40.189951171875 - $g_f, 40.209951171875], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625, 18.109853515625 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[41.199951171875, 48.099853515625], y=[40.189951171875 - $g_f, 40.209951171875], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625, 18.109853515625 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 4 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 4 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
+module trimmed_4_vertical() {
+  union() {
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [48.800048828125, -24.699951171875, 0], 90)
+            p90_slab(x=[48.800048828125, 66.400146484375], y=[-24.699951171875, 13.5], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_4_vertical();
+        }
+        target();
+      }
+      p90_pose("vertical", [48.800048828125, -24.699951171875, 0], 90) {
+        union() {
+          p90_box(x=[47.800048828125, 60.948961], y=[-25.699951171875, -24.679951171875 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
+    }
+    p90_pose("vertical", [48.800048828125, -24.699951171875, 0], 90) {
+      union() {
+        p90_box(x=[60.948961, 66.400146484375], y=[-24.709951171875, -24.689951171875 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[48.800048828125, 66.400146484375], y=[13.49 - $g_f / 2, 13.51], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
+      }
+    }
+  }
+}
+
+// Outline trimming of the horizontal patch of component 4 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_4_horizontal() {
   union() {
     intersection() {
@@ -359,128 +404,179 @@ module trimmed_4_horizontal() {
     }
     p90_pose("horizontal", [48.800048828125, 0, 38.199951171875], 90) {
       union() {
-        p90_box(x=[48.800048828125, 66.400146484375], y=[38.189951171875 - $g_f, 38.209951171875], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[48.800048828125, 66.400146484375], y=[13.49, 13.51 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[48.800048828125, 66.400146484375], y=[38.189951171875 - $g_f, 38.209951171875], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[48.800048828125, 66.400146484375], y=[13.49, 13.51 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 6 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 6 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_6_vertical() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("vertical", [67.10009765625, -14.60009765625, 0], 90)
-          p90_slab(x=[67.10009765625, 91.10009765625], y=[-14.60009765625, 24], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_6_vertical();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [67.10009765625, -14.60009765625, 0], 90)
+            p90_slab(x=[67.10009765625, 91.10009765625], y=[-14.60009765625, 24], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_6_vertical();
+        }
+        target();
       }
-      target();
+      p90_pose("vertical", [67.10009765625, -14.60009765625, 0], 90) {
+        union() {
+          p90_box(x=[74.516624, 92.10009765625], y=[-15.60009765625, -14.58009765625 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[77.816201, 92.10009765625], y=[23.98 - $g_f / 2, 25], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("vertical", [67.10009765625, -14.60009765625, 0], 90) {
       union() {
-        p90_box(x=[67.10009765625, 91.10009765625], y=[-14.61009765625, -14.59009765625 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[67.10009765625, 91.10009765625], y=[23.99 - $g_f / 2, 24.01], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[67.10009765625, 74.516624], y=[-14.61009765625, -14.59009765625 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[67.10009765625, 77.816201], y=[23.99 - $g_f / 2, 24.01], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 6 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 6 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_6_horizontal() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("horizontal", [67.10009765625, 0, 38.60009765625], 90)
-          p90_slab(x=[67.10009765625, 91.10009765625], y=[38.60009765625, 24], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_6_horizontal();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("horizontal", [67.10009765625, 0, 38.60009765625], 90)
+            p90_slab(x=[67.10009765625, 91.10009765625], y=[38.60009765625, 24], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_6_horizontal();
+        }
+        target();
       }
-      target();
+      p90_pose("horizontal", [67.10009765625, 0, 38.60009765625], 90) {
+        union() {
+          p90_box(x=[73.269201, 92.10009765625], y=[38.58009765625 - $g_f, 39.60009765625], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[77.816201, 92.10009765625], y=[23, 24.02 + $g_f / 2], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("horizontal", [67.10009765625, 0, 38.60009765625], 90) {
       union() {
-        p90_box(x=[67.10009765625, 91.10009765625], y=[38.59009765625 - $g_f, 38.61009765625], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[67.10009765625, 91.10009765625], y=[23.99, 24.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[67.10009765625, 73.269201], y=[38.59009765625 - $g_f, 38.61009765625], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[67.10009765625, 77.816201], y=[23.99, 24.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_2_vertical() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("vertical", [31.89990234375, -8.550048828125, 60], 90)
-          p90_slab(x=[31.89990234375, 52], y=[51.449951171875, 55.5], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_2_vertical();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [31.89990234375, -8.550048828125, 60], 90)
+            p90_slab(x=[31.89990234375, 52], y=[51.449951171875, 55.5], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_2_vertical();
+        }
+        target();
       }
-      target();
+      p90_pose("vertical", [31.89990234375, -8.550048828125, 60], 90) {
+        union() {
+          p90_box(x=[36.763102, 53], y=[50.449951171875, 51.469951171875 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[30.89990234375, 32.074801], y=[55.48 - $g_f / 2, 56.5], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[35.66762, 53], y=[55.48 - $g_f / 2, 56.5], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("vertical", [31.89990234375, -8.550048828125, 60], 90) {
       union() {
-        p90_box(x=[31.89990234375, 52], y=[51.439951171875, 51.459951171875 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[31.89990234375, 52], y=[55.49 - $g_f / 2, 55.51], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[31.89990234375, 36.763102], y=[51.439951171875, 51.459951171875 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[32.074801, 35.66762], y=[55.49 - $g_f / 2, 55.51], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_2_horizontal() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("horizontal", [31.89990234375, 0, 64.050048828125], 90)
-          p90_slab(x=[31.89990234375, 52], y=[64.050048828125, 55.5], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_2_horizontal();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("horizontal", [31.89990234375, 0, 64.050048828125], 90)
+            p90_slab(x=[31.89990234375, 52], y=[64.050048828125, 55.5], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_2_horizontal();
+        }
+        target();
       }
-      target();
+      p90_pose("horizontal", [31.89990234375, 0, 64.050048828125], 90) {
+        union() {
+          p90_box(x=[30.89990234375, 38.792277], y=[64.030048828125 - $g_f, 65.050048828125], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[44.814713, 53], y=[64.030048828125 - $g_f, 65.050048828125], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[30.89990234375, 32.074801], y=[54.5, 55.52 + $g_f / 2], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[35.66762, 53], y=[54.5, 55.52 + $g_f / 2], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("horizontal", [31.89990234375, 0, 64.050048828125], 90) {
       union() {
-        p90_box(x=[31.89990234375, 52], y=[64.040048828125 - $g_f, 64.060048828125], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[31.89990234375, 52], y=[55.49, 55.51 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[38.792277, 44.814713], y=[64.040048828125 - $g_f, 64.060048828125], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[32.074801, 35.66762], y=[55.49, 55.51 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 5 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 5 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_5_vertical() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("vertical", [53.300048828125, -28.699951171875, 0], 90)
-          p90_slab(x=[53.300048828125, 66.400146484375], y=[-28.699951171875, 3.10009765625], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_5_vertical();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [53.300048828125, -28.699951171875, 0], 90)
+            p90_slab(x=[53.300048828125, 66.400146484375], y=[-28.699951171875, 3.10009765625], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_5_vertical();
+        }
+        target();
       }
-      target();
+      p90_pose("vertical", [53.300048828125, -28.699951171875, 0], 90) {
+        union() {
+          p90_box(x=[53.902564, 56.968246], y=[-29.699951171875, -28.679951171875 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+          p90_box(x=[57.85921, 67.400146484375], y=[-29.699951171875, -28.679951171875 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("vertical", [53.300048828125, -28.699951171875, 0], 90) {
       union() {
-        p90_box(x=[53.300048828125, 66.400146484375], y=[-28.709951171875, -28.689951171875 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625 - $g_f / 2, 3.11009765625], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[53.300048828125, 53.902564], y=[-28.709951171875, -28.689951171875 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[56.968246, 57.85921], y=[-28.709951171875, -28.689951171875 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625 - $g_f / 2, 3.11009765625], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 7 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 7 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_7_vertical() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("vertical", [67.10009765625, -24.300048828125, 0], 90)
-          p90_slab(x=[67.10009765625, 71.60009765625], y=[-24.300048828125, 12.099853515625], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_7_vertical();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [67.10009765625, -24.300048828125, 0], 90)
+            p90_slab(x=[67.10009765625, 71.60009765625], y=[-24.300048828125, 12.099853515625], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_7_vertical();
+        }
+        target();
       }
-      target();
+      p90_pose("vertical", [67.10009765625, -24.300048828125, 0], 90) {
+        union() {
+          p90_box(x=[68.29851, 72.60009765625], y=[-25.300048828125, -24.280048828125 + $g_f], z=[-77, 77]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("vertical", [67.10009765625, -24.300048828125, 0], 90) {
       union() {
-        p90_box(x=[67.10009765625, 71.60009765625], y=[-24.310048828125, -24.290048828125 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625 - $g_f / 2, 12.109853515625], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[67.10009765625, 68.29851], y=[-24.310048828125, -24.290048828125 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625 - $g_f / 2, 12.109853515625], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
@@ -495,50 +591,135 @@ module base_wall() {
       difference() {
         p90_slab(x=[0, 100], y=[0, 76], hinge=[$g_f / 2, 0], bevel=false, lip=[0.01, 0]);
         p90_outline_cut(x=[10 - $g, 40.39990234375 + $g], y=[-15, 60], top=77) {  // cut-out of component 1: its outline offset by g
-          p90_flatten("vertical", [10, -15, 0])
-            trimmed_1_vertical();
-          p90_flatten("horizontal", [10, 0, 60])
-            trimmed_1_horizontal();
+          union() {
+            p90_flatten("vertical", [10, -15, 0])
+              trimmed_1_vertical();
+            union() {
+              p90_box(x=[10, 40.39990234375], y=[-15.01, -14.99 + $g_f], z=[-$T_f, 0]);
+              p90_box(x=[10, 40.39990234375], y=[44.99 - $g_f / 2, 45.01], z=[-$T_f, 0]);
+            }
+          }
+          union() {
+            p90_flatten("horizontal", [10, 0, 60])
+              trimmed_1_horizontal();
+            union() {
+              p90_box(x=[10, 40.39990234375], y=[59.99 - $g_f, 60.01], z=[-$T_f, 0]);
+              p90_box(x=[10, 40.39990234375], y=[44.99, 45.01 + $g_f / 2], z=[-$T_f, 0]);
+            }
+          }
         }
         p90_outline_cut(x=[41.199951171875 - $g, 48.099853515625 + $g], y=[-22.10009765625, 40.199951171875], top=77) {  // cut-out of component 3: its outline offset by g
-          p90_flatten("vertical", [41.199951171875, -22.10009765625, 0])
-            trimmed_3_vertical();
-          p90_flatten("horizontal", [41.199951171875, 0, 40.199951171875])
-            trimmed_3_horizontal();
+          union() {
+            p90_flatten("vertical", [41.199951171875, -22.10009765625, 0])
+              trimmed_3_vertical();
+            union() {
+              p90_box(x=[41.199951171875, 48.099853515625], y=[-22.11009765625, -22.09009765625 + $g_f], z=[-$T_f, 0]);
+              p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625 - $g_f / 2, 18.109853515625], z=[-$T_f, 0]);
+            }
+          }
+          union() {
+            p90_flatten("horizontal", [41.199951171875, 0, 40.199951171875])
+              trimmed_3_horizontal();
+            union() {
+              p90_box(x=[41.199951171875, 48.099853515625], y=[40.189951171875 - $g_f, 40.209951171875], z=[-$T_f, 0]);
+              p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625, 18.109853515625 + $g_f / 2], z=[-$T_f, 0]);
+            }
+          }
         }
         p90_outline_cut(x=[48.800048828125 - $g, 66.400146484375 + $g], y=[-24.699951171875, 38.199951171875], top=77) {  // cut-out of component 4: its outline offset by g
-          p90_slab(x=[48.800048828125, 66.400146484375], y=[-24.699951171875, 13.5], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0.01]);
-          p90_flatten("horizontal", [48.800048828125, 0, 38.199951171875])
-            trimmed_4_horizontal();
+          union() {
+            p90_flatten("vertical", [48.800048828125, -24.699951171875, 0])
+              trimmed_4_vertical();
+            union() {
+              p90_box(x=[48.800048828125, 66.400146484375], y=[-24.709951171875, -24.689951171875 + $g_f], z=[-$T_f, 0]);
+              p90_box(x=[48.800048828125, 66.400146484375], y=[13.49 - $g_f / 2, 13.51], z=[-$T_f, 0]);
+            }
+          }
+          union() {
+            p90_flatten("horizontal", [48.800048828125, 0, 38.199951171875])
+              trimmed_4_horizontal();
+            union() {
+              p90_box(x=[48.800048828125, 66.400146484375], y=[38.189951171875 - $g_f, 38.209951171875], z=[-$T_f, 0]);
+              p90_box(x=[48.800048828125, 66.400146484375], y=[13.49, 13.51 + $g_f / 2], z=[-$T_f, 0]);
+            }
+          }
         }
         p90_outline_cut(x=[67.10009765625 - $g, 91.10009765625 + $g], y=[-14.60009765625, 38.60009765625], top=77) {  // cut-out of component 6: its outline offset by g
-          p90_flatten("vertical", [67.10009765625, -14.60009765625, 0])
-            trimmed_6_vertical();
-          p90_flatten("horizontal", [67.10009765625, 0, 38.60009765625])
-            trimmed_6_horizontal();
+          union() {
+            p90_flatten("vertical", [67.10009765625, -14.60009765625, 0])
+              trimmed_6_vertical();
+            union() {
+              p90_box(x=[67.10009765625, 91.10009765625], y=[-14.61009765625, -14.59009765625 + $g_f], z=[-$T_f, 0]);
+              p90_box(x=[67.10009765625, 91.10009765625], y=[23.99 - $g_f / 2, 24.01], z=[-$T_f, 0]);
+            }
+          }
+          union() {
+            p90_flatten("horizontal", [67.10009765625, 0, 38.60009765625])
+              trimmed_6_horizontal();
+            union() {
+              p90_box(x=[67.10009765625, 91.10009765625], y=[38.59009765625 - $g_f, 38.61009765625], z=[-$T_f, 0]);
+              p90_box(x=[67.10009765625, 91.10009765625], y=[23.99, 24.01 + $g_f / 2], z=[-$T_f, 0]);
+            }
+          }
         }
         p90_outline_cut(x=[31.89990234375 - $g, 52 + $g], y=[51.449951171875, 64.050048828125], top=77) {  // cut-out of component 2: its outline offset by g
-          p90_flatten("vertical", [31.89990234375, -8.550048828125, 60])
-            trimmed_2_vertical();
-          p90_flatten("horizontal", [31.89990234375, 0, 64.050048828125])
-            trimmed_2_horizontal();
+          union() {
+            p90_flatten("vertical", [31.89990234375, -8.550048828125, 60])
+              trimmed_2_vertical();
+            union() {
+              p90_box(x=[31.89990234375, 52], y=[51.439951171875, 51.459951171875 + $g_f], z=[-$T_f, 0]);
+              p90_box(x=[31.89990234375, 52], y=[55.49 - $g_f / 2, 55.51], z=[-$T_f, 0]);
+            }
+          }
+          union() {
+            p90_flatten("horizontal", [31.89990234375, 0, 64.050048828125])
+              trimmed_2_horizontal();
+            union() {
+              p90_box(x=[31.89990234375, 52], y=[64.040048828125 - $g_f, 64.060048828125], z=[-$T_f, 0]);
+              p90_box(x=[31.89990234375, 52], y=[55.49, 55.51 + $g_f / 2], z=[-$T_f, 0]);
+            }
+          }
         }
         p90_outline_cut(x=[53.300048828125 - $g, 66.400146484375 + $g], y=[-28.699951171875, 7.10009765625], top=77) {  // cut-out of component 5: its outline offset by g
-          p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
-            trimmed_5_vertical();
-          p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
-            trimmed_5_horizontal();
+          union() {
+            p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
+              trimmed_5_vertical();
+            union() {
+              p90_box(x=[53.300048828125, 66.400146484375], y=[-28.709951171875, -28.689951171875 + $g_f], z=[-$T_f, 0]);
+              p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625 - $g_f / 2, 3.11009765625], z=[-$T_f, 0]);
+            }
+          }
+          union() {
+            p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
+              trimmed_5_horizontal();
+            union() {
+              p90_box(x=[53.300048828125, 66.400146484375], y=[7.09009765625 - $g_f, 7.11009765625], z=[-$T_f, 0]);
+              p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625, 3.11009765625 + $g_f / 2], z=[-$T_f, 0]);
+            }
+          }
         }
         p90_outline_cut(x=[67.10009765625 - $g, 71.60009765625 + $g], y=[-24.300048828125, 21.7998046875], top=77) {  // cut-out of component 7: its outline offset by g
-          p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
-            trimmed_7_vertical();
-          p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
-            trimmed_7_horizontal();
+          union() {
+            p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
+              trimmed_7_vertical();
+            union() {
+              p90_box(x=[67.10009765625, 71.60009765625], y=[-24.310048828125, -24.290048828125 + $g_f], z=[-$T_f, 0]);
+              p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625 - $g_f / 2, 12.109853515625], z=[-$T_f, 0]);
+            }
+          }
+          union() {
+            p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
+              trimmed_7_horizontal();
+            union() {
+              p90_box(x=[67.10009765625, 71.60009765625], y=[21.7898046875 - $g_f, 21.8098046875], z=[-$T_f, 0]);
+              p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625, 12.109853515625 + $g_f / 2], z=[-$T_f, 0]);
+            }
+          }
         }
       }
       p90_box(x=[26.665682, 31.699902], y=[55.382162, 59.29], z=[-77, 0.3]);  // island: not connected to the concave hinge, removed
     }
-    p90_outline_cut(x=[36.030835, 45.362053], y=[50.448951, 59.458053], top=77, fill=[[[42.58069, 52.460951], [40.689962, 52.460951], [40.900784, 52.771263], [41.425809, 53.544875], [40.341669, 54.739], [44.336393, 54.739], [44.362053, 54.772294], [43.936519, 55.241], [37.067062, 55.241], [37.030835, 54.8581], [37.400797, 54.72323], [40.155375, 54.197381], [40.788602, 53.499911], [40.27627, 52.745], [40.223995, 52.702015], [39.310512, 51.970951], [38.491167, 51.970951], [39.321808, 51.812381], [40.020534, 51.448951], [41.800737, 51.448951]], [[43.890747, 56.261], [40.250853, 56.261], [42.807709, 58.009298], [42.838541, 58.017503], [42.574636, 58.458053], [40.152875, 56.80214], [37.400797, 56.27677], [37.030837, 56.1419], [37.067064, 55.759], [44.191462, 55.759]]]) {  // strips narrower than the nozzle (decided at the design's values), removed
+    p90_outline_cut(x=[25.211437, 45.376995], y=[50.448951, 63.045089], top=77, fill=[[[31.900902, 59.811497], [33.834085, 61.022931], [34.399902, 61.427808], [34.399902, 62.045089], [33.554501, 61.440152], [31.257937, 60.001], [26.211437, 60.001], [26.211437, 59.479], [26.276584, 59.479], [26.296828, 59.31732], [27.018672, 57.497925], [27.173373, 57], [31.900902, 57]], [[41.800737, 51.448951], [42.58069, 52.460951], [40.689962, 52.460951], [40.900784, 52.771263], [41.425809, 53.544875], [40.341669, 54.739], [44.336393, 54.739], [44.362053, 54.772294], [43.010471, 56.261], [40.250853, 56.261], [41.953495, 57.42521], [41.6677, 57.74], [41.524489, 57.74], [40.152875, 56.80214], [37.400797, 56.27677], [37.156638, 56.187762], [37.030835, 54.8581], [37.400797, 54.72323], [40.155375, 54.197381], [40.788602, 53.499911], [40.27627, 52.745], [40.223995, 52.702015], [39.310512, 51.970951], [38.491167, 51.970951], [39.321808, 51.812381], [40.020534, 51.448951]], [[41.282049, 53.333048], [41.425809, 53.544875], [40.341669, 54.739], [43.338225, 54.739], [44.376995, 55.44928], [43.890747, 56.261], [40.250853, 56.261], [42.807709, 58.009298], [42.838541, 58.017503], [42.574636, 58.458053], [40.152875, 56.80214], [37.400797, 56.27677], [37.030836, 56.141901], [37.156639, 54.812238], [37.400797, 54.72323], [40.155375, 54.197381], [40.788602, 53.499911], [40.625783, 53.26], [41.175218, 53.26]]]) {  // strips narrower than the nozzle (decided at the design's values), removed
     }
   }
 }
@@ -549,42 +730,115 @@ module base_floor() {
     difference() {
       p90_slab(x=[0, 100], y=[0, -46], hinge=[$g_f / 2, 0], bevel=false);
       p90_outline_cut(x=[10 - $g, 40.39990234375 + $g], y=[-15, 60], top=77) {  // cut-out of component 1: its outline offset by g
-        p90_flatten("vertical", [10, -15, 0])
-          trimmed_1_vertical();
-        p90_flatten("horizontal", [10, 0, 60])
-          trimmed_1_horizontal();
+        union() {
+          p90_flatten("vertical", [10, -15, 0])
+            trimmed_1_vertical();
+          union() {
+            p90_box(x=[10, 40.39990234375], y=[-15.01, -14.99 + $g_f], z=[-$T_f, 0]);
+            p90_box(x=[10, 40.39990234375], y=[44.99 - $g_f / 2, 45.01], z=[-$T_f, 0]);
+          }
+        }
+        union() {
+          p90_flatten("horizontal", [10, 0, 60])
+            trimmed_1_horizontal();
+          union() {
+            p90_box(x=[10, 40.39990234375], y=[59.99 - $g_f, 60.01], z=[-$T_f, 0]);
+            p90_box(x=[10, 40.39990234375], y=[44.99, 45.01 + $g_f / 2], z=[-$T_f, 0]);
+          }
+        }
       }
       p90_outline_cut(x=[41.199951171875 - $g, 48.099853515625 + $g], y=[-22.10009765625, 40.199951171875], top=77) {  // cut-out of component 3: its outline offset by g
-        p90_flatten("vertical", [41.199951171875, -22.10009765625, 0])
-          trimmed_3_vertical();
-        p90_flatten("horizontal", [41.199951171875, 0, 40.199951171875])
-          trimmed_3_horizontal();
+        union() {
+          p90_flatten("vertical", [41.199951171875, -22.10009765625, 0])
+            trimmed_3_vertical();
+          union() {
+            p90_box(x=[41.199951171875, 48.099853515625], y=[-22.11009765625, -22.09009765625 + $g_f], z=[-$T_f, 0]);
+            p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625 - $g_f / 2, 18.109853515625], z=[-$T_f, 0]);
+          }
+        }
+        union() {
+          p90_flatten("horizontal", [41.199951171875, 0, 40.199951171875])
+            trimmed_3_horizontal();
+          union() {
+            p90_box(x=[41.199951171875, 48.099853515625], y=[40.189951171875 - $g_f, 40.209951171875], z=[-$T_f, 0]);
+            p90_box(x=[41.199951171875, 48.099853515625], y=[18.089853515625, 18.109853515625 + $g_f / 2], z=[-$T_f, 0]);
+          }
+        }
       }
       p90_outline_cut(x=[48.800048828125 - $g, 66.400146484375 + $g], y=[-24.699951171875, 38.199951171875], top=77) {  // cut-out of component 4: its outline offset by g
-        p90_slab(x=[48.800048828125, 66.400146484375], y=[-24.699951171875, 13.5], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0.01]);
-        p90_flatten("horizontal", [48.800048828125, 0, 38.199951171875])
-          trimmed_4_horizontal();
+        union() {
+          p90_flatten("vertical", [48.800048828125, -24.699951171875, 0])
+            trimmed_4_vertical();
+          union() {
+            p90_box(x=[48.800048828125, 66.400146484375], y=[-24.709951171875, -24.689951171875 + $g_f], z=[-$T_f, 0]);
+            p90_box(x=[48.800048828125, 66.400146484375], y=[13.49 - $g_f / 2, 13.51], z=[-$T_f, 0]);
+          }
+        }
+        union() {
+          p90_flatten("horizontal", [48.800048828125, 0, 38.199951171875])
+            trimmed_4_horizontal();
+          union() {
+            p90_box(x=[48.800048828125, 66.400146484375], y=[38.189951171875 - $g_f, 38.209951171875], z=[-$T_f, 0]);
+            p90_box(x=[48.800048828125, 66.400146484375], y=[13.49, 13.51 + $g_f / 2], z=[-$T_f, 0]);
+          }
+        }
       }
       p90_outline_cut(x=[67.10009765625 - $g, 91.10009765625 + $g], y=[-14.60009765625, 38.60009765625], top=77) {  // cut-out of component 6: its outline offset by g
-        p90_flatten("vertical", [67.10009765625, -14.60009765625, 0])
-          trimmed_6_vertical();
-        p90_flatten("horizontal", [67.10009765625, 0, 38.60009765625])
-          trimmed_6_horizontal();
+        union() {
+          p90_flatten("vertical", [67.10009765625, -14.60009765625, 0])
+            trimmed_6_vertical();
+          union() {
+            p90_box(x=[67.10009765625, 91.10009765625], y=[-14.61009765625, -14.59009765625 + $g_f], z=[-$T_f, 0]);
+            p90_box(x=[67.10009765625, 91.10009765625], y=[23.99 - $g_f / 2, 24.01], z=[-$T_f, 0]);
+          }
+        }
+        union() {
+          p90_flatten("horizontal", [67.10009765625, 0, 38.60009765625])
+            trimmed_6_horizontal();
+          union() {
+            p90_box(x=[67.10009765625, 91.10009765625], y=[38.59009765625 - $g_f, 38.61009765625], z=[-$T_f, 0]);
+            p90_box(x=[67.10009765625, 91.10009765625], y=[23.99, 24.01 + $g_f / 2], z=[-$T_f, 0]);
+          }
+        }
       }
       p90_outline_cut(x=[53.300048828125 - $g, 66.400146484375 + $g], y=[-28.699951171875, 7.10009765625], top=77) {  // cut-out of component 5: its outline offset by g
-        p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
-          trimmed_5_vertical();
-        p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
-          trimmed_5_horizontal();
+        union() {
+          p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
+            trimmed_5_vertical();
+          union() {
+            p90_box(x=[53.300048828125, 66.400146484375], y=[-28.709951171875, -28.689951171875 + $g_f], z=[-$T_f, 0]);
+            p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625 - $g_f / 2, 3.11009765625], z=[-$T_f, 0]);
+          }
+        }
+        union() {
+          p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
+            trimmed_5_horizontal();
+          union() {
+            p90_box(x=[53.300048828125, 66.400146484375], y=[7.09009765625 - $g_f, 7.11009765625], z=[-$T_f, 0]);
+            p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625, 3.11009765625 + $g_f / 2], z=[-$T_f, 0]);
+          }
+        }
       }
       p90_outline_cut(x=[67.10009765625 - $g, 71.60009765625 + $g], y=[-24.300048828125, 21.7998046875], top=77) {  // cut-out of component 7: its outline offset by g
-        p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
-          trimmed_7_vertical();
-        p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
-          trimmed_7_horizontal();
+        union() {
+          p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
+            trimmed_7_vertical();
+          union() {
+            p90_box(x=[67.10009765625, 71.60009765625], y=[-24.310048828125, -24.290048828125 + $g_f], z=[-$T_f, 0]);
+            p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625 - $g_f / 2, 12.109853515625], z=[-$T_f, 0]);
+          }
+        }
+        union() {
+          p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
+            trimmed_7_horizontal();
+          union() {
+            p90_box(x=[67.10009765625, 71.60009765625], y=[21.7898046875 - $g_f, 21.8098046875], z=[-$T_f, 0]);
+            p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625, 12.109853515625 + $g_f / 2], z=[-$T_f, 0]);
+          }
+        }
       }
     }
-    p90_outline_cut(x=[75.428591, 83.569507], y=[-15.091098, -10.424414], top=77, fill=[[[82.469635, -13.589098], [79.411862, -13.589098], [79.348291, -13.269562], [80.303687, -12.873751], [81.08305, -12.490391], [82.141052, -11.937486], [82.038978, -11.424414], [80.855972, -12.042645], [80.096638, -12.416151], [78.076403, -13.253119], [77.098846, -13.818429], [76.428591, -14.004603], [76.440381, -14.091098], [82.569507, -14.091098]]]) {  // strips narrower than the nozzle (decided at the design's values), removed
+    p90_outline_cut(x=[74.631494, 83.67097], y=[-15.601098, -10.424414], top=77, fill=[[[82.469635, -13.589098], [79.411862, -13.589098], [79.348291, -13.269562], [80.303687, -12.873751], [81.08305, -12.490391], [82.141052, -11.937486], [82.038978, -11.424414], [80.855972, -12.042645], [80.096638, -12.416151], [78.076403, -13.253119], [77.098849, -13.818427], [76.160394, -14.079098], [75.631494, -14.079098], [75.735389, -14.601098], [82.67097, -14.601098]]]) {  // strips narrower than the nozzle (decided at the design's values), removed
     }
   }
 }
@@ -598,13 +852,29 @@ module patch_1_vertical() {
 // Horizontal patch of component 1: x [10.0, 40.4], flat y [45.0, 60.0]; concave fold at y = 60.0 hinged to the base wall, convex fold at y = 45.0. Trimmed by the target.
 module patch_1_horizontal() {
   difference() {
-    p90_flatten("horizontal", [10, 0, 60])
-      trimmed_1_horizontal();
-    p90_outline_cut(x=[31.89990234375 - $g, 52 + $g], y=[51.449951171875, 64.050048828125], top=77) {  // cut-out of component 2: its outline offset by g
-      p90_flatten("vertical", [31.89990234375, -8.550048828125, 60])
-        trimmed_2_vertical();
-      p90_flatten("horizontal", [31.89990234375, 0, 64.050048828125])
-        trimmed_2_horizontal();
+    difference() {
+      p90_flatten("horizontal", [10, 0, 60])
+        trimmed_1_horizontal();
+      p90_outline_cut(x=[31.89990234375 - $g, 52 + $g], y=[51.449951171875, 64.050048828125], top=77) {  // cut-out of component 2: its outline offset by g
+        union() {
+          p90_flatten("vertical", [31.89990234375, -8.550048828125, 60])
+            trimmed_2_vertical();
+          union() {
+            p90_box(x=[31.89990234375, 52], y=[51.439951171875, 51.459951171875 + $g_f], z=[-$T_f, 0]);
+            p90_box(x=[31.89990234375, 52], y=[55.49 - $g_f / 2, 55.51], z=[-$T_f, 0]);
+          }
+        }
+        union() {
+          p90_flatten("horizontal", [31.89990234375, 0, 64.050048828125])
+            trimmed_2_horizontal();
+          union() {
+            p90_box(x=[31.89990234375, 52], y=[64.040048828125 - $g_f, 64.060048828125], z=[-$T_f, 0]);
+            p90_box(x=[31.89990234375, 52], y=[55.49, 55.51 + $g_f / 2], z=[-$T_f, 0]);
+          }
+        }
+      }
+    }
+    p90_outline_cut(x=[32.220587, 43.438017], y=[46.762081, 55.449951], top=77, fill=[[[33.220587, 47.762081], [33.242486, 47.798184], [34.585253, 49.148742], [34.852645, 49.428017], [34.906241, 49.479611], [36.777441, 51.055187], [37.260086, 51.448951], [41.202326, 51.448951], [42.438017, 52.460951], [40.689962, 52.460951], [40.900784, 52.771263], [41.425809, 53.544875], [40.604095, 54.449951], [38.832327, 54.449951], [40.155375, 54.197381], [40.788602, 53.499911], [40.27627, 52.745], [40.223995, 52.702015], [39.310512, 51.970951], [36.219587, 51.970951], [36.219587, 51.241723], [34.570128, 49.85286], [34.497136, 49.78259], [34.225893, 49.499294], [33.220587, 48.488155]]]) {  // strips narrower than the nozzle (decided at the design's values), removed
     }
   }
 }
@@ -621,19 +891,28 @@ module patch_3_horizontal() {
     trimmed_3_horizontal();
 }
 
-// Vertical patch of component 4: x [48.8, 66.4], flat y [-24.7, 13.5]; concave fold at y = -24.7 hinged to the base floor, convex fold at y = 13.5. Trimmed by the target. Not trimmed after all (fallback to the rectangle): the cut-outs of its children split it: a piece hangs on its convex fold only.
+// Vertical patch of component 4: x [48.8, 66.4], flat y [-24.7, 13.5]; concave fold at y = -24.7 hinged to the base floor, convex fold at y = 13.5. Trimmed by the target.
 module patch_4_vertical() {
   difference() {
-    union() {
-      p90_slab(x=[48.800048828125, 66.400146484375], y=[-24.699951171875, 13.5], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0.01]);
-      p90_flatten("vertical", [48.800048828125, -24.699951171875, 0])
-        relief_4_vertical();
-    }
+    p90_flatten("vertical", [48.800048828125, -24.699951171875, 0])
+      trimmed_4_vertical();
     p90_outline_cut(x=[53.300048828125 - $g, 66.400146484375 + $g], y=[-28.699951171875, 7.10009765625], top=77) {  // cut-out of component 5: its outline offset by g
-      p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
-        trimmed_5_vertical();
-      p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
-        trimmed_5_horizontal();
+      union() {
+        p90_flatten("vertical", [53.300048828125, -28.699951171875, 0])
+          trimmed_5_vertical();
+        union() {
+          p90_box(x=[53.300048828125, 66.400146484375], y=[-28.709951171875, -28.689951171875 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625 - $g_f / 2, 3.11009765625], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [53.300048828125, -24.699951171875, 31.800048828125])
+          trimmed_5_horizontal();
+        union() {
+          p90_box(x=[53.300048828125, 66.400146484375], y=[7.09009765625 - $g_f, 7.11009765625], z=[-$T_f, 0]);
+          p90_box(x=[53.300048828125, 66.400146484375], y=[3.09009765625, 3.11009765625 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
   }
 }
@@ -650,10 +929,22 @@ module patch_6_vertical() {
     p90_flatten("vertical", [67.10009765625, -14.60009765625, 0])
       trimmed_6_vertical();
     p90_outline_cut(x=[67.10009765625 - $g, 71.60009765625 + $g], y=[-24.300048828125, 21.7998046875], top=77) {  // cut-out of component 7: its outline offset by g
-      p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
-        trimmed_7_vertical();
-      p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
-        trimmed_7_horizontal();
+      union() {
+        p90_flatten("vertical", [67.10009765625, -24.300048828125, 0])
+          trimmed_7_vertical();
+        union() {
+          p90_box(x=[67.10009765625, 71.60009765625], y=[-24.310048828125, -24.290048828125 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625 - $g_f / 2, 12.109853515625], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [67.10009765625, -14.60009765625, 36.39990234375])
+          trimmed_7_horizontal();
+        union() {
+          p90_box(x=[67.10009765625, 71.60009765625], y=[21.7898046875 - $g_f, 21.8098046875], z=[-$T_f, 0]);
+          p90_box(x=[67.10009765625, 71.60009765625], y=[12.089853515625, 12.109853515625 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
   }
 }
@@ -671,8 +962,8 @@ module patch_2_vertical() {
       trimmed_2_vertical();
     p90_cut(x=[40.39990234375, 53], y=[50.449951171875, 51.469951171875 + $g], top=77);  // overhang beyond the horizontal patch of component 1 (x > 40.4): no hinge, gap g
     p90_cut(x=[40.39990234375, 53], y=[50.449951171875, 51.469951171875 + $g_f], top=77);  // overhang beyond the horizontal patch of component 1 (x > 40.4): no hinge, its hinge web (g_f) cut too, so no flap of it is left
-    p90_cut(x=[36.456561, 40.39990234375], y=[50.449951171875, 51.469951171875 + $g], top=77);  // no support under the concave fold (the horizontal patch of component 1 is trimmed away at x [36.457, 40.4]): no hinge, gap g
-    p90_cut(x=[36.456561, 40.39990234375], y=[50.449951171875, 51.469951171875 + $g_f], top=77);  // no support under the concave fold (the horizontal patch of component 1 is trimmed away at x [36.457, 40.4]): no hinge, its hinge web (g_f) cut too, so no flap of it is left
+    p90_cut(x=[36.220587, 41.39990234375], y=[50.449951171875, 51.469951171875 + $g], top=77);  // no support under the concave fold (the horizontal patch of component 1 is not deeper than the web at x [36.221, 40.4]): no hinge, gap g
+    p90_cut(x=[36.220587, 41.39990234375], y=[50.449951171875, 51.469951171875 + $g_f], top=77);  // no support under the concave fold (the horizontal patch of component 1 is not deeper than the web at x [36.221, 40.4]): no hinge, its hinge web (g_f) cut too, so no flap of it is left
   }
 }
 

@@ -11,7 +11,7 @@
 // parameters default to this file's.
 //
 // Design: 4 components on a 100.0 x 82.0 x 44.0 mm base (width x wall height x floor depth)
-// popup90-hash: ee1fe7792a8cf279
+// popup90-hash: ac72c400bdfd02d9
 
 /* [Print parameters] */
 // Patch thickness T (mm)
@@ -97,7 +97,7 @@ module tower_posed(theta) {
 // The target model, cleaned and placed by popup90 in the popped-up frame.
 module target() import("tower.target.stl", convexity = 10);
 
-// Outline trimming of the horizontal patch of component 4: its slab at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 4: its slab at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_4_horizontal() {
   union() {
     intersection() {
@@ -107,8 +107,8 @@ module trimmed_4_horizontal() {
     }
     p90_pose("horizontal", [40, -25, 10], 90) {
       union() {
-        p90_box(x=[40, 60], y=[-15.01 - $g_f, -14.99], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[40, 60], y=[-23.01, -22.99 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[40, 60], y=[-15.01 - $g_f, -14.99], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[40, 60], y=[-23.01, -22.99 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
@@ -179,7 +179,7 @@ module sweep_1_horizontal() {
   }
 }
 
-// Outline trimming of the vertical patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_1_vertical() {
   union() {
     intersection() {
@@ -192,14 +192,14 @@ module trimmed_1_vertical() {
     }
     p90_pose("vertical", [15, -25, 0], 90) {
       union() {
-        p90_box(x=[15, 85], y=[-25.01, -24.99 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[15, 85], y=[12.99 - $g_f / 2, 13.01], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[15, 85], y=[-25.01, -24.99 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[15, 85], y=[12.99 - $g_f / 2, 13.01], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 1 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_1_horizontal() {
   union() {
     intersection() {
@@ -212,14 +212,14 @@ module trimmed_1_horizontal() {
     }
     p90_pose("horizontal", [15, 0, 38], 90) {
       union() {
-        p90_box(x=[15, 85], y=[37.99 - $g_f, 38.01], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[15, 85], y=[12.99, 13.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[15, 85], y=[37.99 - $g_f, 38.01], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[15, 85], y=[12.99, 13.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_2_vertical() {
   union() {
     intersection() {
@@ -232,14 +232,14 @@ module trimmed_2_vertical() {
     }
     p90_pose("vertical", [25, -12, 38], 90) {
       union() {
-        p90_box(x=[25, 75], y=[25.99, 26.01 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[25, 75], y=[43.99 - $g_f / 2, 44.01], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[25, 75], y=[25.99, 26.01 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[25, 75], y=[43.99 - $g_f / 2, 44.01], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the horizontal patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the horizontal patch of component 2 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_2_horizontal() {
   union() {
     intersection() {
@@ -252,34 +252,42 @@ module trimmed_2_horizontal() {
     }
     p90_pose("horizontal", [25, 0, 56], 90) {
       union() {
-        p90_box(x=[25, 75], y=[55.99 - $g_f, 56.01], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[25, 75], y=[43.99, 44.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[25, 75], y=[55.99 - $g_f, 56.01], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[25, 75], y=[43.99, 44.01 + $g_f / 2], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 3 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 3 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_3_vertical() {
   union() {
-    intersection() {
-      union() {
-        p90_pose("vertical", [43, -8, 56], 90)
-          p90_slab(x=[43, 57], y=[48, 62], hinge=[$g_f, $g_f / 2], bevel=true);
-        sweep_3_vertical();
+    difference() {
+      intersection() {
+        union() {
+          p90_pose("vertical", [43, -8, 56], 90)
+            p90_slab(x=[43, 57], y=[48, 62], hinge=[$g_f, $g_f / 2], bevel=true);
+          sweep_3_vertical();
+        }
+        target();
       }
-      target();
+      p90_pose("vertical", [43, -8, 56], 90) {
+        union() {
+          p90_box(x=[42, 45.134646], y=[61.98 - $g_f / 2, 63], z=[-83, 83]);  // no web here: its gap left empty
+          p90_box(x=[54.865354, 58], y=[61.98 - $g_f / 2, 63], z=[-83, 83]);  // no web here: its gap left empty
+        }
+      }
     }
     p90_pose("vertical", [43, -8, 56], 90) {
       union() {
-        p90_box(x=[43, 57], y=[47.99, 48.01 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[43, 57], y=[61.99 - $g_f / 2, 62.01], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[43, 57], y=[47.99, 48.01 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[45.134646, 54.865354], y=[61.99 - $g_f / 2, 62.01], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
 }
 
-// Outline trimming of the vertical patch of component 4 with its relief: its slab and sweep region at 90° intersected with the target; hinge webs kept whole.
+// Outline trimming of the vertical patch of component 4 with its relief: its slab and sweep region at 90° intersected with the target, with its hinge webs where its body meets them.
 module trimmed_4_vertical() {
   union() {
     intersection() {
@@ -292,8 +300,8 @@ module trimmed_4_vertical() {
     }
     p90_pose("vertical", [40, -33, 0], 90) {
       union() {
-        p90_box(x=[40, 60], y=[-33.01, -32.99 + $g_f], z=[-$T_f, 0]);  // concave hinge web, full width
-        p90_box(x=[40, 60], y=[-23.01 - $g_f / 2, -22.99], z=[-$T_f, 0]);  // convex hinge web, full width
+        p90_box(x=[40, 60], y=[-33.01, -32.99 + $g_f], z=[-$T_f, 0]);  // concave hinge web, where its body meets it
+        p90_box(x=[40, 60], y=[-23.01 - $g_f / 2, -22.99], z=[-$T_f, 0]);  // convex hinge web, where both bodies meet it
       }
     }
   }
@@ -306,20 +314,50 @@ module base_wall() {
   difference() {
     p90_slab(x=[0, 100], y=[0, 82], hinge=[$g_f / 2, 0], bevel=false, lip=[0.01, 0]);
     p90_outline_cut(x=[15 - $g, 85 + $g], y=[-25, 38], top=83) {  // cut-out of component 1: its outline offset by g
-      p90_flatten("vertical", [15, -25, 0])
-        trimmed_1_vertical();
-      p90_flatten("horizontal", [15, 0, 38])
-        trimmed_1_horizontal();
+      union() {
+        p90_flatten("vertical", [15, -25, 0])
+          trimmed_1_vertical();
+        union() {
+          p90_box(x=[15, 85], y=[-25.01, -24.99 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[15, 85], y=[12.99 - $g_f / 2, 13.01], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [15, 0, 38])
+          trimmed_1_horizontal();
+        union() {
+          p90_box(x=[15, 85], y=[37.99 - $g_f, 38.01], z=[-$T_f, 0]);
+          p90_box(x=[15, 85], y=[12.99, 13.01 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
     p90_outline_cut(x=[25 - $g, 75 + $g], y=[26, 56], top=83) {  // cut-out of component 2: its outline offset by g
-      p90_flatten("vertical", [25, -12, 38])
-        trimmed_2_vertical();
-      p90_flatten("horizontal", [25, 0, 56])
-        trimmed_2_horizontal();
+      union() {
+        p90_flatten("vertical", [25, -12, 38])
+          trimmed_2_vertical();
+        union() {
+          p90_box(x=[25, 75], y=[25.99, 26.01 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[25, 75], y=[43.99 - $g_f / 2, 44.01], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [25, 0, 56])
+          trimmed_2_horizontal();
+        union() {
+          p90_box(x=[25, 75], y=[55.99 - $g_f, 56.01], z=[-$T_f, 0]);
+          p90_box(x=[25, 75], y=[43.99, 44.01 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
     p90_outline_cut(x=[43 - $g, 57 + $g], y=[48, 70], top=83) {  // cut-out of component 3: its outline offset by g
-      p90_flatten("vertical", [43, -8, 56])
-        trimmed_3_vertical();
+      union() {
+        p90_flatten("vertical", [43, -8, 56])
+          trimmed_3_vertical();
+        union() {
+          p90_box(x=[43, 57], y=[47.99, 48.01 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[43, 57], y=[61.99 - $g_f / 2, 62.01], z=[-$T_f, 0]);
+        }
+      }
       p90_slab(x=[43, 57], y=[70, 62], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0]);
     }
   }
@@ -330,16 +368,40 @@ module base_floor() {
   difference() {
     p90_slab(x=[0, 100], y=[0, -44], hinge=[$g_f / 2, 0], bevel=false);
     p90_outline_cut(x=[15 - $g, 85 + $g], y=[-25, 38], top=83) {  // cut-out of component 1: its outline offset by g
-      p90_flatten("vertical", [15, -25, 0])
-        trimmed_1_vertical();
-      p90_flatten("horizontal", [15, 0, 38])
-        trimmed_1_horizontal();
+      union() {
+        p90_flatten("vertical", [15, -25, 0])
+          trimmed_1_vertical();
+        union() {
+          p90_box(x=[15, 85], y=[-25.01, -24.99 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[15, 85], y=[12.99 - $g_f / 2, 13.01], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [15, 0, 38])
+          trimmed_1_horizontal();
+        union() {
+          p90_box(x=[15, 85], y=[37.99 - $g_f, 38.01], z=[-$T_f, 0]);
+          p90_box(x=[15, 85], y=[12.99, 13.01 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
     p90_outline_cut(x=[40 - $g, 60 + $g], y=[-33, -15], top=83) {  // cut-out of component 4: its outline offset by g
-      p90_flatten("vertical", [40, -33, 0])
-        trimmed_4_vertical();
-      p90_flatten("horizontal", [40, -25, 10])
-        trimmed_4_horizontal();
+      union() {
+        p90_flatten("vertical", [40, -33, 0])
+          trimmed_4_vertical();
+        union() {
+          p90_box(x=[40, 60], y=[-33.01, -32.99 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[40, 60], y=[-23.01 - $g_f / 2, -22.99], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [40, -25, 10])
+          trimmed_4_horizontal();
+        union() {
+          p90_box(x=[40, 60], y=[-15.01 - $g_f, -14.99], z=[-$T_f, 0]);
+          p90_box(x=[40, 60], y=[-23.01, -22.99 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
   }
 }
@@ -350,10 +412,22 @@ module patch_1_vertical() {
     p90_flatten("vertical", [15, -25, 0])
       trimmed_1_vertical();
     p90_outline_cut(x=[40 - $g, 60 + $g], y=[-33, -15], top=83) {  // cut-out of component 4: its outline offset by g
-      p90_flatten("vertical", [40, -33, 0])
-        trimmed_4_vertical();
-      p90_flatten("horizontal", [40, -25, 10])
-        trimmed_4_horizontal();
+      union() {
+        p90_flatten("vertical", [40, -33, 0])
+          trimmed_4_vertical();
+        union() {
+          p90_box(x=[40, 60], y=[-33.01, -32.99 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[40, 60], y=[-23.01 - $g_f / 2, -22.99], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [40, -25, 10])
+          trimmed_4_horizontal();
+        union() {
+          p90_box(x=[40, 60], y=[-15.01 - $g_f, -14.99], z=[-$T_f, 0]);
+          p90_box(x=[40, 60], y=[-23.01, -22.99 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
   }
 }
@@ -364,10 +438,22 @@ module patch_1_horizontal() {
     p90_flatten("horizontal", [15, 0, 38])
       trimmed_1_horizontal();
     p90_outline_cut(x=[25 - $g, 75 + $g], y=[26, 56], top=83) {  // cut-out of component 2: its outline offset by g
-      p90_flatten("vertical", [25, -12, 38])
-        trimmed_2_vertical();
-      p90_flatten("horizontal", [25, 0, 56])
-        trimmed_2_horizontal();
+      union() {
+        p90_flatten("vertical", [25, -12, 38])
+          trimmed_2_vertical();
+        union() {
+          p90_box(x=[25, 75], y=[25.99, 26.01 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[25, 75], y=[43.99 - $g_f / 2, 44.01], z=[-$T_f, 0]);
+        }
+      }
+      union() {
+        p90_flatten("horizontal", [25, 0, 56])
+          trimmed_2_horizontal();
+        union() {
+          p90_box(x=[25, 75], y=[55.99 - $g_f, 56.01], z=[-$T_f, 0]);
+          p90_box(x=[25, 75], y=[43.99, 44.01 + $g_f / 2], z=[-$T_f, 0]);
+        }
+      }
     }
   }
 }
@@ -384,8 +470,14 @@ module patch_2_horizontal() {
     p90_flatten("horizontal", [25, 0, 56])
       trimmed_2_horizontal();
     p90_outline_cut(x=[43 - $g, 57 + $g], y=[48, 70], top=83) {  // cut-out of component 3: its outline offset by g
-      p90_flatten("vertical", [43, -8, 56])
-        trimmed_3_vertical();
+      union() {
+        p90_flatten("vertical", [43, -8, 56])
+          trimmed_3_vertical();
+        union() {
+          p90_box(x=[43, 57], y=[47.99, 48.01 + $g_f], z=[-$T_f, 0]);
+          p90_box(x=[43, 57], y=[61.99 - $g_f / 2, 62.01], z=[-$T_f, 0]);
+        }
+      }
       p90_slab(x=[43, 57], y=[70, 62], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0]);
     }
   }
@@ -399,10 +491,14 @@ module patch_3_vertical() {
 
 // Horizontal patch of component 3: x [43.0, 57.0], flat y [62.0, 70.0]; concave fold at y = 70.0 hinged to the base wall, convex fold at y = 62.0. Not trimmed (fallback to the rectangle): its concave hinge would be 0.0 mm long (< nozzle 0.4).
 module patch_3_horizontal() {
-  union() {
-    p90_slab(x=[43, 57], y=[70, 62], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0]);
-    p90_flatten("horizontal", [43, 0, 70])
-      relief_3_horizontal();
+  difference() {
+    union() {
+      p90_slab(x=[43, 57], y=[70, 62], hinge=[$g_f, $g_f / 2], bevel=true, lip=[0.01, 0]);
+      p90_flatten("horizontal", [43, 0, 70])
+        relief_3_horizontal();
+    }
+    p90_cut(x=[42, 45.134646], y=[61, 62.02 + $g_f / 2], top=83);  // no convex hinge here (the vertical patch of component 3 is trimmed away at x [42.0, 45.135]): its half of the web cut, so no flap of it is left
+    p90_cut(x=[54.865354, 58], y=[61, 62.02 + $g_f / 2], top=83);  // no convex hinge here (the vertical patch of component 3 is trimmed away at x [54.865, 58.0]): its half of the web cut, so no flap of it is left
   }
 }
 

@@ -6,6 +6,7 @@
 #include "popup90/build/builder.hpp"
 #include "popup90/csg/csg.hpp"
 #include "popup90/geom/mesh.hpp"
+#include "popup90/geom/projection.hpp"
 #include "popup90/scad/scad_emitter.hpp"
 
 using namespace popup90;
@@ -101,6 +102,25 @@ TEST_SUITE("mesh") {
     std::remove("edge_touch.stl");
     CHECK(!r.closed_manifold());
     CHECK(r.nonmanifold_edges + r.nonmanifold_vertices > 0);
+  }
+
+  TEST_CASE("x intervals of a strip a shadow covers, and those it leaves clear") {
+    // A bar x [2, 4] and a triangle whose slanted side crosses the strip y [5, 6] at x 7.727.
+    const std::vector<Ring> rings{{{2, 0}, {4, 0}, {4, 10}, {2, 10}}, {{5, 0}, {8, 0}, {8, 5.5}}};
+    const auto cover = x_cover_in_strip(rings, 0, 10, 5, 6);
+    REQUIRE(cover.size() == 2);
+    CHECK(cover[0].first == doctest::Approx(2));
+    CHECK(cover[1].first == doctest::Approx(5 + 3 * 5 / 5.5).epsilon(1e-6));  // any point in the strip counts
+    CHECK(cover[1].second == doctest::Approx(8));
+    const auto clear = x_clear_in_strip(rings, 0, 10, 5, 6);
+    REQUIRE(clear.size() == 3);
+    CHECK(clear[0].first == 0);
+    CHECK(clear[0].second == doctest::Approx(2));
+    CHECK(clear[1].first == doctest::Approx(4));
+    CHECK(clear[1].second == doctest::Approx(cover[1].first));
+    CHECK(clear[2].first == doctest::Approx(8));
+    CHECK(clear[2].second == 10);
+    CHECK(x_clear_in_strip({}, 0, 10, 5, 6).size() == 1);
   }
 
   TEST_CASE("z intervals by ray parity") {

@@ -79,9 +79,9 @@ Built build_program(const Design& d, const Kinematics& k, const Mesh* target, cs
     for (const auto& c : k.components())
       if (c.id != 0) ranges.emplace_back(c.x0, c.x1);
     geometry->plan_target(ranges);
-    for (size_t i = 2; i < b.prog.patches.size(); ++i) {
-      b.tell("trimming patch " + std::to_string(i - 1) + " of " + std::to_string(b.prog.patches.size() - 2));
-      trim(b, b.prog.patches[i]);
+    for (size_t i = 2; i + 1 < b.prog.patches.size(); i += 2) {
+      b.tell("trimming component " + std::to_string(i / 2) + " of " + std::to_string(b.prog.patches.size() / 2 - 1));
+      trim(b, b.prog.patches[i], b.prog.patches[i + 1]);
     }
     b.tell("segmenting the space");
     segment(b);

@@ -16,7 +16,7 @@ bool contains(const Rect& outer, const Rect& inner) {
 }
 
 // Flat solids whose outline component `id` cuts out of its ancestors (empty: both patches are
-// rectangles, so the footprint is cut).
+// rectangles, so the footprint is cut): trimmed patches with their folds' whole width.
 const std::vector<NodeP>& outline_of(Build& b, int id) {
   if (auto it = b.outline.find(id); it != b.outline.end()) return it->second;
   std::vector<NodeP> parts;
@@ -25,7 +25,9 @@ const std::vector<NodeP>& outline_of(Build& b, int id) {
     if (s.ref.component != id) continue;
     const bool t = b.trimmed(s.ref);
     any_trim |= t;
-    parts.push_back(t ? csg::to_flat(s.ref.kind, s.pivot, csg::call(trimming_module(s.ref))) : csg::slab_node(s.slab));
+    parts.push_back(t ? csg::unite({csg::to_flat(s.ref.kind, s.pivot, csg::call(trimming_module(s.ref))),
+                                    b.patch[s.ref].hinge_zones})
+                      : csg::slab_node(s.slab));
   }
   if (!any_trim) parts.clear();
   return b.outline[id] = parts;
@@ -41,33 +43,62 @@ std::vector<csg::Cut> unsupported_cuts(Build& b, PatchRef r) {
   const bool vert = r.kind == PatchKind::vertical;
   const PatchRef sup = vert ? cg.floor_support : cg.wall_support;
   if (sup.component == 0) return out;
-  const csg::PatchSolid* sp = b.solid(sup);
-  if (!sp || !b.trimmed(sup)) return out;
+  if (!b.trimmed(sup)) return out;
   const ComponentGeometry& sg = b.k.component(sup.component);
   const double yc = vert ? cg.Y_V : cg.Y_H, lo = std::max(cg.x0, sg.x0), hi = std::min(cg.x1, sg.x1);
   if (hi <= lo) return out;
-  // The support's trimmed slab along the fold, on its side (vertical patches run toward +y).
-  const double ya = vert ? yc - 4 * kEps : yc + kEps, yb = vert ? yc - kEps : yc + 4 * kEps;
-  // In 2D, from the support's shadow (computed once per support): a corefinement per child was
-  // a good part of bunny00's build.
-  auto& shadow = b.patch[sup].shadow;
-  if (shadow.empty())
-    shadow = b.geo->shadow(b.prog, csg::to_flat(sup.kind, sp->pivot, csg::call(trimming_module(sup))));
-  const auto cover = x_cover_in_strip(shadow, lo - 1, hi + 1, ya, yb);
+  // Where the support's trimmed slab reaches deeper than the web along the fold, on its side
+  // (vertical patches run toward +y), at every value of the ranges: in 2D, from where the target
+  // leaves a hole at that depth (computed once per support: a corefinement per child was a good
+  // part of bunny00's build).
+  const double ya = vert ? yc - 0.1 : yc + kEps, yb = vert ? yc - kEps : yc + 0.1;
+  auto& deep = b.patch[sup].deep;
+  if (!deep) {
+    const double d = below_webs(b.prog.ranges);
+    deep = unfilled(b, *b.solid(sup), d - 0.01, d);
+  }
+  const auto cover = x_clear_in_strip(*deep, lo, hi, ya, yb);
   double x = lo;
   auto gap = [&](double x0, double x1) {
     if (x1 - x0 <= kOverhangTol) return;
     // Past the web's lip too: with the slab trimmed away there, a lip left over would be a flap.
-    for (const auto& c : concave_end_gaps(r, cg, x0, x1))
+    // A gap reaching an end of the fold runs past it (beyond: the patch's end, or its overhang
+    // gap), so no face of it meets one of the overhang's (native rounding left a flat sliver).
+    const double a = x0 <= lo + 1e-5 ? lo - 1 : x0, e = x1 >= hi - 1e-5 ? hi + 1 : x1;  // (2D: 1e-6 grid)
+    for (const auto& c : concave_end_gaps(r, cg, a, e))
       out.push_back({c.x0, c.x1, c.y0, c.y1,
-                     "no support under the concave fold (" + patch_name(sup) + " is trimmed away at x [" + fmt_len(x0) +
-                         ", " + fmt_len(x1) + "]): no hinge, " + c.why});
+                     "no support under the concave fold (" + patch_name(sup) + " is not deeper than the web at x [" +
+                         fmt_len(x0) + ", " + fmt_len(x1) + "]): no hinge, " + c.why});
   };
   for (const auto& [x0, x1] : cover) {
     gap(x, std::min(x0, hi));
     x = std::max(x, x1);
   }
   gap(x, hi);
+  return out;
+}
+
+// A rectangle's convex half-web where its trimmed partner keeps no web (its body is trimmed away
+// there, or meets too short a piece of web): with nothing beyond it, it would hang as a flap.
+std::vector<csg::Cut> partner_cuts(Build& b, PatchRef r) {
+  std::vector<csg::Cut> out;
+  if (!b.has_target || r.component == 0 || b.trimmed(r)) return out;
+  const bool vert = r.kind == PatchKind::vertical;
+  const PatchRef other{r.component, vert ? PatchKind::horizontal : PatchKind::vertical};
+  if (!b.trimmed(other)) return out;
+  const ComponentGeometry& cg = b.k.component(r.component);
+  // Vertical patches end at the convex fold going toward +y, horizontal ones toward -y.
+  const Expr y0 = vert ? Expr(cg.Y_C) - g_f * 0.5 - kBlock : Expr(cg.Y_C - 1.0);
+  const Expr y1 = vert ? Expr(cg.Y_C + 1.0) : Expr(cg.Y_C) + g_f * 0.5 + kBlock;
+  double x = cg.x0 - 1;  // past the slab's ends, so no face of the cut lies on one of the slab
+  auto gap = [&](double x0, double x1) {
+    if (std::min(x1, cg.x1) - std::max(x0, cg.x0) > kOverhangTol)
+      out.push_back({x0, x1, y0, y1,
+                     "no convex hinge here (" + patch_name(other) + " is trimmed away at x [" + fmt_len(x0) + ", " +
+                         fmt_len(x1) + "]): its half of the web cut, so no flap of it is left"});
+  };
+  for (const auto& [x0, x1] : b.patch[other].convex_web) gap(x, x0), x = std::max(x, x1);
+  gap(x, cg.x1 + 1);
   return out;
 }
 
@@ -91,6 +122,7 @@ void assemble(Build& b, csg::PatchSolid& s, bool final) {
   }
   for (const auto& c : b.patch[s.ref].gaps) parts.push_back(csg::cut_node(c, top));
   for (const auto& c : unsupported_cuts(b, s.ref)) parts.push_back(csg::cut_node(c, b.top));
+  for (const auto& c : partner_cuts(b, s.ref)) parts.push_back(csg::cut_node(c, b.top));
   // Cut-outs of descendants overlapping this patch in the flat state.
   std::vector<Rect> made;
   for (const auto& dg : b.k.components()) {

@@ -88,15 +88,12 @@ std::vector<Ring> filled_union(const std::vector<Ring>& rings) {
   return out;
 }
 
-std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
-                                                        double y1) {
-  ClipperLib::Clipper c;
-  for (const Ring& r : rings) c.AddPath(to_path(r), ClipperLib::ptSubject, true);
-  c.AddPath(to_path({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}), ClipperLib::ptClip, true);
-  ClipperLib::Paths in;
-  c.Execute(ClipperLib::ctIntersection, in, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+namespace {
+// The x extents of the outer rings of `paths`, merged. A connected region's projection on x is
+// an interval, and the outer ring spans it (holes lie inside).
+std::vector<std::pair<double, double>> x_extents(const ClipperLib::Paths& paths) {
   std::vector<std::pair<double, double>> iv;
-  for (const auto& p : in) {
+  for (const auto& p : paths) {
     if (p.empty() || !ClipperLib::Orientation(p)) continue;
     ClipperLib::cInt lo = p[0].X, hi = p[0].X;
     for (const auto& q : p) lo = std::min(lo, q.X), hi = std::max(hi, q.X);
@@ -110,6 +107,34 @@ std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>&
     else
       out.push_back(i);
   }
+  return out;
+}
+
+// The strip x [x0, x1] × y [y0, y1] intersected with the shadow `rings`.
+ClipperLib::Paths clip_strip(const std::vector<Ring>& rings, double x0, double x1, double y0, double y1) {
+  ClipperLib::Clipper c;
+  c.AddPath(to_path({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}), ClipperLib::ptSubject, true);
+  for (const Ring& r : rings) c.AddPath(to_path(r), ClipperLib::ptClip, true);
+  ClipperLib::Paths out;
+  c.Execute(ClipperLib::ctIntersection, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return out;
+}
+}  // namespace
+
+std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
+                                                        double y1) {
+  return x_extents(clip_strip(rings, x0, x1, y0, y1));
+}
+
+std::vector<std::pair<double, double>> x_clear_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
+                                                        double y1) {
+  std::vector<std::pair<double, double>> out;
+  double x = x0;
+  for (const auto& [a, b] : x_cover_in_strip(rings, x0, x1, y0, y1)) {
+    if (a > x) out.emplace_back(x, a);
+    x = std::max(x, b);
+  }
+  if (x < x1) out.emplace_back(x, x1);
   return out;
 }
 

@@ -97,18 +97,19 @@ std::vector<HingePiece> hinge_pieces(const Kinematics& k, const PrintParams& p, 
 
 std::vector<HingeGap> hinge_gaps(const Kinematics& k, const PrintParams& p) {
   std::vector<HingeGap> out;
-  out.push_back({"the base fold", hinge_pieces(k, p, 0, PatchKind::vertical), 0});
+  const double h = p.g_f / 2, d = 0.05, u = std::max(h, p.T_f) + d;
+  out.push_back({"the base fold", hinge_pieces(k, p, 0, PatchKind::vertical), 0, -h - d, h + d});
   for (const auto& c : k.components()) {
     if (c.id == 0) continue;
     const std::string id = "component " + std::to_string(c.id);
     const std::vector<HingePiece> whole{{c.x0, c.x1}};
     // Vertical patches run toward +y' from their concave fold, horizontal ones toward −y'.
     out.push_back({"the concave fold of the vertical patch of " + id, hinge_pieces(k, p, c.id, PatchKind::vertical),
-                   c.Y_V + p.g_f / 2});
+                   c.Y_V + h, c.Y_V - d, c.Y_V + p.g_f + d});
     out.push_back({"the concave fold of the horizontal patch of " + id, hinge_pieces(k, p, c.id, PatchKind::horizontal),
-                   c.Y_H - p.g_f / 2});
-    out.push_back({"the convex fold of " + id + " (vertical side)", whole, c.Y_C - p.g_f / 4});
-    out.push_back({"the convex fold of " + id + " (horizontal side)", whole, c.Y_C + p.g_f / 4});
+                   c.Y_H - h, c.Y_H - p.g_f - d, c.Y_H + d});
+    out.push_back({"the convex fold of " + id + " (vertical side)", whole, c.Y_C - h / 2, c.Y_C - u, c.Y_C + u});
+    out.push_back({"the convex fold of " + id + " (horizontal side)", whole, c.Y_C + h / 2, c.Y_C - u, c.Y_C + u});
   }
   return out;
 }

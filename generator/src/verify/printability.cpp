@@ -21,8 +21,14 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
                          fmt_len(p.bed[2]) + " mm)");
 
   // Hinge webs: along each gap's centre line the material must be nothing (a cut) or exactly the
-  // web, T_f thick at the top of the print; runs of web are the hinge pieces.
+  // web, T_f thick at the top of the print; runs of web are the hinge pieces. Just past the web on
+  // both sides there must be body, thicker than the web: a web beside nothing is a flap.
   const double step = 0.05, tol = 1e-3;
+  auto body_at = [&](double x, double y) {
+    for (auto [z0, z1] : z_intervals(print, x, y))
+      if (z0 < p.T - p.T_f - 0.02) return true;
+    return false;
+  };
   for (const HingeGap& g : hinge_gaps(k, p)) {
     HingeMeasure h;
     h.name = g.name;
@@ -30,10 +36,17 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
     double thick = 0;
     int samples = 0;
     std::vector<double> lengths;
+    std::vector<std::pair<double, double>> flaps;
     bool bad = false;
     for (const HingePiece& piece : g.pieces) {
       double run0 = 0;
       bool in_run = false;
+      auto flap = [&](double x) {
+        if (!flaps.empty() && x - flaps.back().second < step * 1.5)
+          flaps.back().second = x;
+        else
+          flaps.emplace_back(x, x);
+      };
       const int n = static_cast<int>(std::floor((piece.x1 - piece.x0) / step));
       for (int i = 0; i <= n && !bad; ++i) {
         const double x = std::min(piece.x0 + (i + 0.5) * step, piece.x1 - 1e-6);
@@ -43,6 +56,7 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
             std::abs(iv[0].second - iv[0].first - p.T_f) < tol) {
           web = true;
           thick += iv[0].second - iv[0].first, samples++;
+          if (!body_at(x, g.body_lo) || !body_at(x, g.body_hi)) flap(x);
         } else if (!iv.empty()) {
           double t = 0;
           for (auto [a, b] : iv) t += b - a;
@@ -59,6 +73,13 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
     for (double l : lengths) h.length += l;
     h.shortest = lengths.empty() ? 0 : *std::min_element(lengths.begin(), lengths.end());
     h.thickness = samples ? thick / samples : 0;
+    // A run of one or two samples is where a web ends at a body's slanted edge.
+    for (auto [x0, x1] : flaps) {
+      h.flap += x1 - x0 + step;
+      if (x1 - x0 > step * 1.5)
+        r.problems.push_back(g.name + ": the hinge web at x [" + fmt_len(x0 - step / 2) + ", " +
+                             fmt_len(x1 + step / 2) + "] has no body beside it on one side (a flap)");
+    }
     // Pieces shorter than a nozzle cannot be printed as webs (sampling: ± one step).
     for (double l : lengths)
       if (l + step < p.nozzle)

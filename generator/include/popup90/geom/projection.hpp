@@ -24,6 +24,9 @@ std::vector<Ring> filled_union(const std::vector<Ring>& rings);
 // The x intervals (merged) where the shadow `rings` covers the strip x [x0, x1] × y [y0, y1].
 std::vector<std::pair<double, double>> x_cover_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
                                                         double y1);
+// The rest of [x0, x1]: the x intervals where the shadow has no point in the strip.
+std::vector<std::pair<double, double>> x_clear_in_strip(const std::vector<Ring>& rings, double x0, double x1, double y0,
+                                                        double y1);
 
 // A top view is cleaned before it is measured, as a slicer cleans each slice: hairs thinner than
 // twice kSliceHair and cracks narrower than twice kSliceClosing (PrusaSlicer's

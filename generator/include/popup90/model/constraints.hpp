@@ -32,6 +32,9 @@ struct HingeGap {
   std::string name;                // "the concave fold of the vertical patch of component 3"
   std::vector<HingePiece> pieces;  // where the fold is a hinge (between the cut-outs of the children on it)
   double y = 0;                    // flat y' of the gap's centre line
+  // Flat y' just past the web on each side of the fold, where the body must be deeper than the
+  // web (past a convex fold's 45° bevels, which are thinner than the web nearer the fold).
+  double body_lo = 0, body_hi = 0;
 };
 std::vector<HingeGap> hinge_gaps(const Kinematics& k, const PrintParams& p);
 

@@ -1,6 +1,6 @@
-// Printability of the flat print, measured on the mesh as stored: every hinge web is T_f thick
-// and at least a nozzle long, no material strip between cut-outs is thinner than the nozzle,
-// the print fits the bed and is one closed manifold.
+// Printability of the flat print, measured on the mesh as stored: every hinge web is T_f thick,
+// at least a nozzle long and joins body on both sides (no flap), no material strip between
+// cut-outs is thinner than the nozzle, the print fits the bed and is one closed manifold.
 #pragma once
 #include <array>
 #include <string>
@@ -18,6 +18,7 @@ struct HingeMeasure {
   double shortest = 0;   // shortest piece, mm
   double thickness = 0;  // measured web thickness (mm), mean over the samples
   int pieces = 0;
+  double flap = 0;  // mm of web with no body thicker than it on one side (it would hang)
 };
 
 struct Printability {
