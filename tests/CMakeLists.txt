@@ -44,6 +44,7 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "tutorial|design loop: the README tutorial*" "watch|design loop: watch*"
              "customizer.bunny|customizer: the bunny*" "customizer.torus|customizer: the torus*" "customizer.double_torus|customizer: the double torus*"
              "customizer.tower|customizer: the tower*" "customizer.reference|customizer: the authors'*" "customizer.openscad|customizer: openscad*" "customizer.cli|customizer: popup90 verify*"
+             "customizer.flat_back|customizer: a flat back*" "customizer.held_out|customizer: Debian's*"
              "sweep.bunny|sweep: the bunny at*" "sweep.torus|sweep: the torus*" "sweep.double_torus|sweep: the double torus*"
              "sweep.tower|sweep: the tower*" "sweep.reference|sweep: the authors'*" "sweep.tutorial|sweep: the README tutorial*"
              "sweep.sunk|sweep: the bunny sunk*"

@@ -137,27 +137,40 @@ void assemble(Build& b, csg::PatchSolid& s, bool final) {
       // One node per component, shared by all its ancestors: the engine evaluates it once.
       NodeP& cut = b.outline_cut[dg.id];
       if (!cut) {
+        // Inlets of the outline an ancestor's material narrower than the nozzle could fill at some
+        // value of the ranges are closed (a flat back parallel to a hinge zone: 0.1 mm of wall at
+        // g = g_f = 0.4 between the two, none at 0.5): those narrower than a nozzle with its
+        // offsets by g at their largest, the hinge zones' and sweeps' motion with g_f, and 0.2 mm
+        // for T's (decided at this file's values: cut from the ancestor at every value, grown by
+        // g.lo into the outline, as its parts move apart where T or g_f changes them).
+        const ParamRanges& r = b.prog.ranges;
+        const double inlet = b.d.print.nozzle + 2 * r.g.hi + (r.g_f.hi - r.g_f.lo) + 0.2;
+        std::vector<Ring> fill =
+            b.geo->outline_inlets(b.prog, csg::outline_cut(band, outline, b.top, ""), inlet, r.g.lo);
+        const bool inlets = !fill.empty();
         // Grown into the ring (which is cut anyway) by 0.02 mm, as another engine's offset of the
         // same outline differs by its rounding, and by as much as the hole grows where g is smaller.
-        const NodeP trial = csg::outline_cut(band, outline, b.top, "");
+        const NodeP trial = csg::outline_cut(band, outline, b.top, "", fill);
         auto holes_at = [&](const PrintParams& q) {
-          return b.geo->at(q).outline_holes(b.prog, trial, 0.02 + (q.g - b.prog.ranges.g.lo));
+          return b.geo->at(q).outline_holes(b.prog, trial, 0.02 + (q.g - r.g.lo));
         };
-        std::vector<Ring> fill = holes_at(b.d.print);
+        const std::vector<Ring> holes = holes_at(b.d.print);
+        fill.insert(fill.end(), holes.begin(), holes.end());
         // The hole moves with T and g_f too (they change the trimmed patches' outline: by 2 mm
         // where the target meets a patch at a shallow angle): the holes at the corners of the
         // ranges are filled as well (the outline does not depend on T_f; g is in the growth).
-        if (!fill.empty()) {
-          for (const PrintParams& q : range_corners(b.d.print, b.prog.ranges)) {
+        if (!holes.empty()) {
+          for (const PrintParams& q : range_corners(b.d.print, r)) {
             const auto more = holes_at(q);
             fill.insert(fill.end(), more.begin(), more.end());
           }
-          fill = filled_union(fill);
         }
+        if (inlets || !holes.empty()) fill = filled_union(fill);
         cut = csg::outline_cut(
             band, outline, b.top,
             "cut-out of component " + std::to_string(dg.id) + ": its outline offset by g" +
-                (fill.empty() ? "" : ", holes filled (decided at this file's values and the ranges' corners)"),
+                (inlets ? ", inlets narrower than " + fmt_len(inlet) + " mm closed" : "") +
+                (holes.empty() ? "" : ", holes filled (decided at this file's values and the ranges' corners)"),
             fill);
       }
       parts.push_back(cut);

@@ -108,6 +108,28 @@ void remove_islands(Build& b, csg::PatchSolid& s) {
     else
       islands.emplace_back(pieces[i], i);
   }
+  // A thin island's box holds it at the corners of the ranges too: a piece under 1 mm across is
+  // a wedge whose tip slides far as the parameters move its faces (the held-out mushroom's, 0.2 mm
+  // of relief beside a child's cut-out: 0.55 mm at both ends for g_f 0.5 -> 0.4, where `drift`
+  // below allows 0.2, and four crumbs were left). A thicker one is bounded by cut-outs and
+  // trimmed edges, which move by about g's range (`drift`); measuring every island so would
+  // evaluate its whole patch four times more (the shipped bunny's base wall: 3.4 s).
+  auto thin = [](const Box3& c) { return glm::any(glm::lessThan(c.max - c.min, Vec3(1.0))); };
+  if (std::any_of(islands.begin(), islands.end(), [&](const auto& i) { return thin(i.first); })) {
+    const std::vector<std::pair<Box3, size_t>> here = islands;
+    for (const PrintParams& q : range_corners(b.d.print, b.prog.ranges))
+      for (const Box3& piece : b.geo->at(q).pieces(b.prog, s.body)) {
+        if (reaches(b.k, s.ref, piece, true)) continue;
+        for (size_t j = 0; j < islands.size(); ++j) {
+          const Box3& near = here[j].first;  // a thin island at this file's values, 1 mm around
+          if (!thin(near) || glm::any(glm::greaterThan(piece.min, near.max + Vec3(1))) ||
+              glm::any(glm::lessThan(piece.max, near.min - Vec3(1))))
+            continue;
+          Box3& box = islands[j].first;
+          box = {glm::min(box.min, piece.min), glm::max(box.max, piece.max)};
+        }
+      }
+  }
   // In order of place (snap: on the 1e-6 mm grid).
   for (auto& [box, i] : islands) box = {snap(box.min), snap(box.max)};
   std::sort(islands.begin(), islands.end(), [](const auto& a, const auto& c) {

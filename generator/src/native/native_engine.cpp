@@ -301,6 +301,7 @@ struct NativeEngine::State {
   Entry& entry(Request& rq, const csg::NodeP& n);
   Solid eval(Request& rq, const csg::NodeP& n) { return entry(rq, n).solid; }
   const std::vector<Solid>& pieces(Request& rq, const csg::NodeP& n);
+  ClipperLib::Paths outline_projection(Request& rq, const csg::Node& n);
   ClipperLib::Paths outline_rings(Request& rq, const csg::Node& n);
   ESM component_body(Request& rq, const csg::PatchSolid& a, const csg::PatchSolid& b);
 
@@ -414,15 +415,20 @@ EK::Aff_transformation_3 pose_transform(PatchKind kind, const Vec3& o, bool to_f
 
 // The 2D outline of an outline cut: projection of its solids, offset by g (mitre, as OpenSCAD's
 // offset(delta) in scad_lib's p90_outline_cut, the reference), with its fill polygons, within the band.
-ClipperLib::Paths NativeEngine::State::outline_rings(Request& rq, const csg::Node& n) {
-  const PrintParams& p = params;
+ClipperLib::Paths NativeEngine::State::outline_projection(Request& rq, const csg::Node& n) {
   ClipperLib::Clipper proj;
   for (const auto& k : n.kids)
     for (const Ring& ring : project_up(eval(rq, k).mesh())) proj.AddPath(to_path(ring), ClipperLib::ptSubject, true);
-  ClipperLib::Paths outline, grown, kept;
+  ClipperLib::Paths outline;
   proj.Execute(ClipperLib::ctUnion, outline, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return outline;
+}
+
+ClipperLib::Paths NativeEngine::State::outline_rings(Request& rq, const csg::Node& n) {
+  const PrintParams& p = params;
+  ClipperLib::Paths grown, kept;
   ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
-  off.AddPaths(outline, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  off.AddPaths(outline_projection(rq, n), ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
   off.Execute(grown, p.g * kClip);
   for (const auto& f : n.fill) grown.push_back(to_path(f));
   ClipperLib::Clipper band;
@@ -655,6 +661,38 @@ std::vector<Ring> NativeEngine::outline_holes(const csg::Program& prog, const cs
     ClipperLib::Paths grown;
     off.Execute(grown, grow * kClip);
     for (const auto& g : grown) out.push_back(from_path(g));
+  }
+  return out;
+}
+
+std::vector<Ring> NativeEngine::outline_inlets(const csg::Program& prog, const csg::NodeP& n, double width,
+                                               double grow) {
+  State::Request rq{prog};
+  using namespace ClipperLib;
+  // Mitred (as the offset by g): a closing so leaves the outline's corners as they are and fills
+  // what lies between its parts, and the tips of wedges sharper than 60 degrees between them.
+  auto offset = [](const Paths& in, double d, JoinType join) {
+    ClipperOffset off(2.0, 0.01 * kClip);
+    off.AddPaths(in, join, etClosedPolygon);
+    Paths out;
+    off.Execute(out, d * kClip);
+    return out;
+  };
+  const Paths outline = st_->outline_projection(rq, *n);
+  Clipper c;
+  c.AddPaths(offset(offset(outline, width / 2, jtMiter), -width / 2, jtMiter), ptSubject, true);
+  c.AddPaths(outline, ptClip, true);
+  Paths added;
+  c.Execute(ctDifference, added, pftNonZero, pftNonZero);
+  // Without the skin the offsets' rounding leaves along the outline, and specks.
+  added = offset(offset(added, -kSliceHair, jtMiter), kSliceHair, jtMiter);
+  added.erase(std::remove_if(added.begin(), added.end(),
+                             [](const Path& q) { return std::abs(Area(q)) < 1e-3 * kClip * kClip; }),
+              added.end());
+  std::vector<Ring> out;
+  for (Path& q : offset(added, grow, jtRound)) {
+    CleanPolygon(q, 10);
+    if (q.size() >= 3 && Orientation(q)) out.push_back(from_path(q));
   }
   return out;
 }

@@ -36,6 +36,11 @@ class Geometry {
   // Holes of the 2D outline an outline_cut node cuts (after its offset by g), grown by `grow` mm
   // into the ring: the generator fills them so no ancestor material is left floating inside.
   virtual std::vector<Ring> outline_holes(const Program& prog, const NodeP& outline_cut, double grow) = 0;
+  // Inlets of the same outline before its offset narrower than `width`: what closing it by a
+  // disc of that diameter adds, grown by `grow` mm (round). Ancestor material left in one would be
+  // a strip that the parameters' motion makes narrower than the nozzle somewhere in the ranges.
+  virtual std::vector<Ring> outline_inlets(const Program& prog, const NodeP& outline_cut, double width,
+                                           double grow) = 0;
   // The same questions answered at other print parameter values (the same target, planned
   // alike), for decisions the .scad must keep across its Customizer ranges; owned by this one.
   virtual Geometry& at(const PrintParams& p) = 0;

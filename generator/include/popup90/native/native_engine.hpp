@@ -65,6 +65,8 @@ class NativeEngine final : public csg::Geometry {
                    const Box3& box) override;
   std::vector<Ring> shadow(const csg::Program& prog, const csg::NodeP& n) override;
   std::vector<Ring> outline_holes(const csg::Program& prog, const csg::NodeP& outline_cut, double grow) override;
+  std::vector<Ring> outline_inlets(const csg::Program& prog, const csg::NodeP& outline_cut, double width,
+                                   double grow) override;
   NativeEngine& at(const PrintParams& p) override;
 
   struct State;
