@@ -15,9 +15,10 @@ r = json.load(open(sys.argv[1]))
 f = r["flat_print"]
 cells = [r["design"], f"{r['components']}", f"{f['volume_mm3']:.0f}", f"{f['height_mm']:.2f}"]
 if "table1" in r:
-    cells += [f"{r['table1']['target_height_mm']:.1f}", f"{r['table1']['ratio']:.1f}", f"{100 * r['coverage']['coverage']:.0f} %"]
+    cells += [f"{r['table1']['target_height_mm']:.1f}", f"{r['table1']['ratio']:.2f}",
+              f"{100 * r['coverage']['surface']['front']:.0f} %", f"{100 * r['coverage']['coverage']:.0f} %"]
 else:
-    cells += ["-", "-", "-"]
+    cells += ["-", "-", "-", "-"]
 cells.append(f"{r['fold_check']['closest']['clearance_mm']:.2f} mm" if "closest" in r["fold_check"] else "-")
 print("| " + " | ".join(cells) + " |")
 PY

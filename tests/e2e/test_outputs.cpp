@@ -91,8 +91,10 @@ TEST_CASE("outputs: the report of a target design: Table 1, coverage, trimmed pa
   REQUIRE(r.cmd.rc == 0);
   const auto rep = nlohmann::json::parse(read_text_file((r.dir / "bunny.report.json").string()));
   const auto& t1 = rep["table1"];
+  // The paper's Table 1 ratio: the flat print's height over the target's.
   CHECK(t1["ratio"].get<double>() ==
-        doctest::Approx(t1["target_height_mm"].get<double>() / t1["print_height_mm"].get<double>()));
+        doctest::Approx(t1["print_height_mm"].get<double>() / t1["target_height_mm"].get<double>()));
+  CHECK(t1["ratio"].get<double>() < 0.35);
   const Mesh stl = read_stl((r.dir / "bunny.stl").string());
   CHECK(t1["print_height_mm"].get<double>() == doctest::Approx(analyze(stl).bbox.max.z));
   const auto& cov = rep["coverage"];
@@ -102,6 +104,15 @@ TEST_CASE("outputs: the report of a target design: Table 1, coverage, trimmed pa
   CHECK(cov["coverage"].get<double>() == doctest::Approx(covered / in_base));
   // Sampled on a 1 mm grid, the target's parts inside and outside the base box add up to its volume.
   CHECK(in_base + cov["target_outside_base_mm3"].get<double>() == doctest::Approx(total).epsilon(0.02));
+  // The surface figure (SPEC §7): the hand layout reproduces most of the bunny's front (0.94 when
+  // the issue was written), less of its surface all round (its back is hidden).
+  const auto& surf = cov["surface"];
+  CHECK(surf["samples"].get<int>() >= 50000);
+  CHECK(surf["within_mm"].get<double>() == 1.0);
+  CHECK(surf["front"].get<double>() > 0.85);
+  CHECK(surf["front"].get<double>() <= 1.0);
+  CHECK(surf["all"].get<double>() < surf["front"].get<double>());
+  CHECK(surf["front_visible"].get<int>() < surf["in_base"].get<int>());
   int trimmed = 0, fallback = 0;
   for (const auto& pa : rep["patches"]) trimmed += pa["shape"] == "trimmed", fallback += pa["shape"] == "fallback";
   CHECK(r.cmd.out.find(std::to_string(trimmed) + " trimmed, " + std::to_string(fallback) + " kept their rectangle") !=

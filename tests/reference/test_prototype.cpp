@@ -160,6 +160,15 @@ TEST_CASE("the prototype's bunny, reproduced: voxel IoU with fabricatable_bunny.
   const MeshReport r = analyze(ours);
   CHECK(r.closed_manifold());
   CHECK(r.components == 1);
+  // The report's figures for the authors' layout: their Table 1 row (print 21.240 mm, ratio 0.283
+  // of their 75.154 mm model; ours is the target's height inside the base box) and the front
+  // surface coverage issue 16 measured for it (0.96).
+  {
+    const auto rep = nlohmann::json::parse(read_text_file((out / "native" / "bunny.report.json").string()));
+    CHECK(rep["table1"]["print_height_mm"].get<double>() == doctest::Approx(21.240).epsilon(0.001));
+    CHECK(rep["table1"]["ratio"].get<double>() == doctest::Approx(0.283).epsilon(0.05));
+    CHECK(rep["coverage"]["surface"]["front"].get<double>() >= 0.95);
+  }
   // Golden figures (tests/golden/prototype_bunny.json; the .scad itself is derived from the
   // prototype's data and stays out of the repository: only its hash is recorded).
   {

@@ -5,6 +5,7 @@
 #include "helpers.hpp"
 #include "popup90/build/builder.hpp"
 #include "popup90/csg/csg.hpp"
+#include "popup90/geom/coverage.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/geom/projection.hpp"
 #include "popup90/scad/scad_emitter.hpp"
@@ -134,4 +135,53 @@ TEST_SUITE("mesh") {
     CHECK(iv[1].second == doctest::Approx(5));
     CHECK(z_intervals(m, 3, 1).empty());
   }
+}
+
+namespace {
+// An axis-aligned box as a closed mesh, faces outward.
+popup90::Mesh box_mesh(popup90::Vec3 lo, popup90::Vec3 hi) {
+  popup90::Mesh m;
+  for (int c = 0; c < 8; ++c)
+    m.vertices.push_back({(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z});
+  const uint32_t f[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                             {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& t : f) m.triangles.push_back({t[0], t[1], t[2]});
+  return m;
+}
+}  // namespace
+
+TEST_CASE("surface coverage: a box target against itself, half of it, and nothing near") {
+  using popup90::Vec3;
+  // A 10 mm cube in the base box: front-visible are all faces but the back one (y = 0), whose
+  // rays toward -y cross the cube; the faces along y are grazed, not met.
+  const popup90::Mesh cube = box_mesh({0, -10, 0}, {10, 0, 10});
+  const popup90::Box3 base{{0, -30, 0}, {40, 0, 40}};
+  const auto same = popup90::surface_coverage(cube, {&cube}, base);
+  CHECK(same.samples == 50000);
+  CHECK(same.in_base == 50000);
+  CHECK(same.front == doctest::Approx(50000 * 5.0 / 6).epsilon(0.02));
+  CHECK(same.front_ratio() == 1.0);
+  CHECK(same.all_ratio() == 1.0);
+  // The left half (x <= 5): within 1 mm of it are, of the front-visible faces, the left one, the
+  // front, top and bottom up to x = 6 (3 x 60 of 500 mm^2 with the left's 100), none of the right:
+  // 280 / 500; of all faces, the back's 60 more: 340 / 600.
+  const popup90::Mesh half = box_mesh({0, -10, 0}, {5, 0, 10});
+  const auto h = popup90::surface_coverage(cube, {&half}, base);
+  CHECK(h.front_ratio() == doctest::Approx(280.0 / 500).epsilon(0.02));
+  CHECK(h.all_ratio() == doctest::Approx(340.0 / 600).epsilon(0.02));
+  // The same figure on every run (a fixed seed).
+  const auto again = popup90::surface_coverage(cube, {&half}, base);
+  CHECK(again.covered == h.covered);
+  CHECK(again.front_covered == h.front_covered);
+  // A box 1.5 mm above the cube: no sample within 1 mm. 0.5 mm above: the top face and the top
+  // 0.5 mm of the four sides.
+  const popup90::Mesh above = box_mesh({0, -10, 11.5}, {10, 0, 20});
+  CHECK(popup90::surface_coverage(cube, {&above}, base).covered == 0);
+  const popup90::Mesh near = box_mesh({0, -10, 10.5}, {10, 0, 20});
+  CHECK(popup90::surface_coverage(cube, {&near}, base).all_ratio() ==
+        doctest::Approx(1.0 / 6 + 4 * 0.05 / 6).epsilon(0.05));
+  // Samples outside the base box are not counted.
+  const auto outside = popup90::surface_coverage(cube, {&cube}, {{20, -30, 0}, {40, 0, 40}});
+  CHECK(outside.in_base == 0);
+  CHECK(outside.front_ratio() == 0);
 }

@@ -95,6 +95,7 @@ FabricationReport make_report(const ReportInputs& in, const Mesh& print, const s
     r.target_in_base = ov.b;
     r.covered = ov.both;
     r.target_outside_base = std::max(0.0, r.target_volume - ov.b);
+    r.surface = surface_coverage(*in.target, parts, base);
   }
   return r;
 }
@@ -122,7 +123,14 @@ std::string to_json(const FabricationReport& r) {
                      {"covered_mm3", r.covered},
                      {"coverage", r.coverage()},
                      {"ignored_in_base_mm3", r.target_in_base - r.covered},
-                     {"target_outside_base_mm3", r.target_outside_base}};
+                     {"target_outside_base_mm3", r.target_outside_base},
+                     {"surface",
+                      {{"front", r.surface.front_ratio()},
+                       {"all", r.surface.all_ratio()},
+                       {"within_mm", r.surface.within},
+                       {"samples", r.surface.samples},
+                       {"in_base", r.surface.in_base},
+                       {"front_visible", r.surface.front}}}};
     j["target_repair"] = {
         {"repair", r.target_repair}, {"surface_moved_mm", r.target_repair_distance}, {"all", r.target_repairs}};
   }
@@ -182,7 +190,11 @@ std::string to_markdown(const FabricationReport& r) {
     o << "| Table 1 | |\n|---|---|\n"
       << "| height of the target (in the base box) | " << num(r.target_height, 2) << " mm |\n"
       << "| height of the flat print | " << num(r.print_height, 2) << " mm |\n"
-      << "| ratio | " << num(r.height_ratio(), 1) << " |\n\n";
+      << "| ratio | " << num(r.height_ratio(), 3) << " |\n\n";
+    o << "Surface coverage: " << num(100 * r.surface.front_ratio(), 1)
+      << " % of the target's front-visible surface inside the base box lies within " << num(r.surface.within, 1)
+      << " mm of the folded pop-up (" << num(100 * r.surface.all_ratio(), 1) << " % of all its surface there; "
+      << r.surface.samples << " samples).\n\n";
     o << "Target coverage: the folded pop-up fills " << num(100 * r.coverage(), 1)
       << " % of the target inside the base box (" << num(r.covered, 0) << " of " << num(r.target_in_base, 0)
       << " mm³); " << num(r.target_in_base - r.covered, 0) << " mm³ of it is not reproduced, and "

@@ -8,6 +8,7 @@
 
 #include "popup90/build/builder.hpp"
 #include "popup90/csg/csg.hpp"
+#include "popup90/geom/coverage.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/model/design.hpp"
 #include "popup90/model/kinematics.hpp"
@@ -46,6 +47,7 @@ struct FabricationReport {
   // fills, and what lies outside the base box (ignored by construction).
   bool has_target = false;
   double target_volume = 0, target_in_base = 0, covered = 0, target_outside_base = 0;
+  SurfaceCoverage surface;                  // SPEC §7: the target's surface within 1 mm of the folded pop-up
   std::vector<std::string> target_repairs;  // what was repaired in the target mesh (model/target_mesh)
   std::string target_repair;                // the repair of an open or crossing mesh ("": none)
   double target_repair_distance = 0;        // mm the repair moved the surface (sampled)
@@ -57,11 +59,12 @@ struct FabricationReport {
   std::optional<SliceEstimate> slice;
 
   double coverage() const { return target_in_base > 0 ? covered / target_in_base : 0; }
-  double height_ratio() const { return print_height > 0 ? target_height / print_height : 0; }
+  // Table 1's ratio: the flat print's height over the target's (the authors' bunny: 0.283).
+  double height_ratio() const { return target_height > 0 ? print_height / target_height : 0; }
 };
 
 // What a report is made of: the design, its fold geometry, the program the generator built, the
-// placed target (if any) and every patch body posed at 90° (for the coverage).
+// placed target (if any) and every patch body posed at 90° (for the coverages).
 struct ReportInputs {
   const Design& design;
   const Kinematics& kin;
@@ -72,7 +75,8 @@ struct ReportInputs {
   std::vector<Mesh> bodies90;
 };
 // `print`: the stored print mesh (bed at z = 0). Coverage is measured on the patch bodies posed at
-// 90° against the target, by vertical rays on a 1 mm grid.
+// 90° against the target: its volume by vertical rays on a 1 mm grid, its surface by 50,000
+// samples (geom/coverage.hpp).
 FabricationReport make_report(const ReportInputs& in, const Mesh& print, const std::string& engine,
                               const std::string& stl);
 std::string to_markdown(const FabricationReport& r);
