@@ -152,22 +152,22 @@ popup90::Mesh box_mesh(popup90::Vec3 lo, popup90::Vec3 hi) {
 
 TEST_CASE("surface coverage: a box target against itself, half of it, and nothing near") {
   using popup90::Vec3;
-  // A 10 mm cube in the base box: front-visible are all faces but the back one (y = 0), whose
-  // rays toward -y cross the cube; the faces along y are grazed, not met.
+  // A 10 mm cube in the base box: front-visible is its front face only (the back one faces away
+  // and is hidden, the four along y are seen edge-on).
   const popup90::Mesh cube = box_mesh({0, -10, 0}, {10, 0, 10});
   const popup90::Box3 base{{0, -30, 0}, {40, 0, 40}};
   const auto same = popup90::surface_coverage(cube, {&cube}, base);
   CHECK(same.samples == 50000);
   CHECK(same.in_base == 50000);
-  CHECK(same.front == doctest::Approx(50000 * 5.0 / 6).epsilon(0.02));
+  CHECK(same.front == doctest::Approx(50000 / 6.0).epsilon(0.03));
   CHECK(same.front_ratio() == 1.0);
   CHECK(same.all_ratio() == 1.0);
-  // The left half (x <= 5): within 1 mm of it are, of the front-visible faces, the left one, the
-  // front, top and bottom up to x = 6 (3 x 60 of 500 mm^2 with the left's 100), none of the right:
-  // 280 / 500; of all faces, the back's 60 more: 340 / 600.
+  // The left half (x <= 5): within 1 mm of it are the front face up to x = 6 (60 of 100 mm^2);
+  // of all faces, the left one, the front, back, top and bottom up to x = 6, none of the right
+  // (100 + 4 x 60 of 600 mm^2).
   const popup90::Mesh half = box_mesh({0, -10, 0}, {5, 0, 10});
   const auto h = popup90::surface_coverage(cube, {&half}, base);
-  CHECK(h.front_ratio() == doctest::Approx(280.0 / 500).epsilon(0.02));
+  CHECK(h.front_ratio() == doctest::Approx(0.6).epsilon(0.03));
   CHECK(h.all_ratio() == doctest::Approx(340.0 / 600).epsilon(0.02));
   // The same figure on every run (a fixed seed).
   const auto again = popup90::surface_coverage(cube, {&half}, base);

@@ -116,7 +116,7 @@ SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mes
   std::mt19937_64 rng(seed);
   auto uniform = [&] { return double(rng() >> 11) * 0x1.0p-53; };
   std::vector<uint32_t> cand;
-  for (size_t n = 0; n < samples; ++n) {
+  for (size_t k = 0; k < samples; ++k) {
     const size_t i =
         std::min(size_t(std::upper_bound(area.begin(), area.end(), uniform() * total) - area.begin()), area.size() - 1);
     const Tri t = corners(target, target.triangles[i]);
@@ -128,14 +128,19 @@ SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mes
         p.z < base.min.z - e || p.z > base.max.z + e)
       continue;
     ++r.in_base;
-    bool front = true;
-    rays.near(p, p, cand);
-    for (const uint32_t j : cand) {
-      if (j == i) continue;
-      const double y = y_at(corners(target, target.triangles[j]), p.x, p.z);
-      if (y < p.y - 1e-4) {  // NaN compares false
-        front = false;
-        break;
+    // Seen from the front: facing it (a face along y, as a box's side, is seen edge-on) and not
+    // hidden by the target's other parts.
+    const Vec3 n = glm::cross(t[1] - t[0], t[2] - t[0]);
+    bool front = n.y < -1e-6 * glm::length(n);
+    if (front) {
+      rays.near(p, p, cand);
+      for (const uint32_t j : cand) {
+        if (j == i) continue;
+        const double y = y_at(corners(target, target.triangles[j]), p.x, p.z);
+        if (y < p.y - 1e-4) {  // NaN compares false
+          front = false;
+          break;
+        }
       }
     }
     bool covered = false;

@@ -13,8 +13,8 @@ namespace popup90 {
 struct SurfaceCoverage {
   size_t samples = 0;                   // drawn on the target's surface, uniformly by area
   size_t in_base = 0, covered = 0;      // of them inside the base box; of those, within `within` of the pop-up
-  size_t front = 0, front_covered = 0;  // of those in the base box, the front-visible ones (a ray toward -y
-                                        // does not meet the target again); of them, covered
+  size_t front = 0, front_covered = 0;  // of those in the base box, the front-visible ones (facing -y, and
+                                        // a ray toward -y does not meet the target again); of them, covered
   double within = 0;                    // mm
   double front_ratio() const { return front ? double(front_covered) / double(front) : 0; }
   double all_ratio() const { return in_base ? double(covered) / double(in_base) : 0; }
