@@ -40,8 +40,8 @@ popup90_layer(base
   PUBLIC nlohmann_json::nlohmann_json)
 # Everything that may include CGAL agrees on it (lazy-exact locks cost 12-30 %, bench/).
 target_compile_definitions(popup90_base PUBLIC CGAL_HAS_NO_THREADS)
-popup90_layer(geom SOURCES src/geom/coverage.cpp src/geom/mesh.cpp src/geom/mesh_3mf.cpp src/geom/projection.cpp PUBLIC popup90_base glm::glm
-  PRIVATE PkgConfig::polyclipping PkgConfig::libzip PkgConfig::tinyxml2)
+popup90_layer(geom SOURCES src/geom/coverage.cpp src/geom/mesh.cpp src/geom/mesh_3mf.cpp src/geom/projection.cpp
+  PUBLIC popup90_base glm::glm PkgConfig::polyclipping PRIVATE PkgConfig::libzip PkgConfig::tinyxml2)
 popup90_layer(model
   SOURCES src/model/constraints.cpp src/model/design.cpp src/model/design_edit.cpp src/model/design_json.cpp
           src/model/kinematics.cpp src/model/param_ranges.cpp src/model/plate.cpp src/model/profiles.cpp src/model/prototype_layout.cpp

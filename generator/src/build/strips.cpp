@@ -5,22 +5,16 @@
 #include <algorithm>
 #include <cmath>
 
-#include <polyclipping/clipper.hpp>
-
 #include "build_state.hpp"
 #include "popup90/base/error.hpp"
+#include "popup90/geom/clipper_rings.hpp"
 #include "popup90/model/constraints.hpp"
 
 namespace popup90::build {
 
 namespace {
 
-ClipperLib::Path to_path(const Ring& r) {
-  ClipperLib::Path p;
-  for (const auto& q : r)
-    p.emplace_back(std::llround(q[0] * kClipperUnitsPerMm), std::llround(q[1] * kClipperUnitsPerMm));
-  return p;
-}
+using clip::to_path;
 
 // Whether the shadow `rings` and the polygon `ring` share area.
 bool overlaps(const std::vector<Ring>& rings, const Ring& ring) {
@@ -35,11 +29,7 @@ bool overlaps(const std::vector<Ring>& rings, const Ring& ring) {
 }
 
 ClipperLib::Paths offset(const ClipperLib::Paths& in, double d) {
-  ClipperLib::ClipperOffset off(4.0, 0.001 * kClipperUnitsPerMm);
-  off.AddPaths(in, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-  ClipperLib::Paths out;
-  off.Execute(out, d * kClipperUnitsPerMm);
-  return out;
+  return clip::offset(in, d, ClipperLib::jtMiter, 4.0);
 }
 
 // The cut that removes strip `n` at every parameter value the ranges offer, as polygons without
@@ -69,9 +59,7 @@ std::vector<Ring> strip_cut(const NarrowPart& n, const ClipperLib::Paths& opened
     ClipperLib::CleanPolygon(q, 10);
     if (q.size() < 3) continue;
     if (!ClipperLib::Orientation(q)) ClipperLib::ReversePath(q);
-    Ring r;
-    for (const auto& pt : q) r.push_back({pt.X / kClipperUnitsPerMm, pt.Y / kClipperUnitsPerMm});
-    out.push_back(std::move(r));
+    out.push_back(clip::to_ring(q));
   }
   return out;
 }

@@ -5,13 +5,18 @@
 #include <tuple>
 #include <unordered_map>
 
-#include <polyclipping/clipper.hpp>
+#include "popup90/geom/clipper_rings.hpp"
 
 namespace popup90 {
 
 namespace {
 uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
 
+using clip::to_path;
+using clip::to_ring;
+}  // namespace
+
+namespace clip {
 ClipperLib::Path to_path(const Ring& r) {
   ClipperLib::Path p;
   for (const auto& q : r)
@@ -24,7 +29,15 @@ Ring to_ring(const ClipperLib::Path& p) {
   for (const auto& q : p) r.push_back({q.X / kClipperUnitsPerMm, q.Y / kClipperUnitsPerMm});
   return r;
 }
-}  // namespace
+
+ClipperLib::Paths offset(const ClipperLib::Paths& in, double mm, ClipperLib::JoinType join, double limit, double arc) {
+  ClipperLib::ClipperOffset off(limit, arc * kClipperUnitsPerMm);
+  off.AddPaths(in, join, ClipperLib::etClosedPolygon);
+  ClipperLib::Paths out;
+  off.Execute(out, mm * kClipperUnitsPerMm);
+  return out;
+}
+}  // namespace clip
 
 std::vector<Ring> project_up(const Mesh& m, double clean) {
   // The upward-facing triangles form surface patches; the winding number of a patch's projected
@@ -150,13 +163,7 @@ NarrowParts narrow_parts(const std::vector<Ring>& top, double width) {
   // The STL's float rounding leaves both where it turns a sliver of an up-facing surface over: a
   // crack made the material on one side of it a 0.3 mm² "strip" of its own (bunny g_f 0.55), a
   // hair along a wedge's tip made the tip look 2.7 mm long (torus g_f 0.6).
-  auto grow = [](const Paths& in, double d) {
-    ClipperOffset off(4.0, 0.001 * kClipperUnitsPerMm);
-    off.AddPaths(in, jtMiter, etClosedPolygon);
-    Paths out;
-    off.Execute(out, d * kClipperUnitsPerMm);
-    return out;
-  };
+  auto grow = [](const Paths& in, double d) { return clip::offset(in, d, jtMiter, 4.0); };
   view = grow(grow(view, -kSliceHair), kSliceHair);
   view = grow(grow(view, kSliceClosing), -kSliceClosing);
   // A strip exactly `width` wide is not narrower (the constraints' sliver rule allows it): the

@@ -27,6 +27,7 @@
 
 #include "popup90/base/error.hpp"
 #include "popup90/csg/node_key.hpp"
+#include "popup90/geom/clipper_rings.hpp"
 #include "popup90/geom/projection.hpp"
 
 namespace popup90 {
@@ -90,16 +91,8 @@ ESM box_mesh(double x0, double x1, double y0, double y1, double z0, double z1) {
   return prism(rect, z0, z1, [](double u, double v, double w) { return P3(u, v, w); });
 }
 
-ClipperLib::Path to_path(const Poly2& p) {
-  ClipperLib::Path r;
-  for (const auto& q : p) r.emplace_back(std::llround(q[0] * kClip), std::llround(q[1] * kClip));
-  return r;
-}
-Poly2 from_path(const ClipperLib::Path& p) {
-  Poly2 r;
-  for (const auto& q : p) r.push_back({q.X / kClip, q.Y / kClip});
-  return r;
-}
+using clip::to_path;
+Poly2 from_path(const ClipperLib::Path& p) { return clip::to_ring(p); }
 
 // In double: an exact sum would force the exact value of every constructed point.
 double volume_of(const ESM& m) {
@@ -426,10 +419,7 @@ ClipperLib::Paths NativeEngine::State::outline_projection(Request& rq, const csg
 
 ClipperLib::Paths NativeEngine::State::outline_rings(Request& rq, const csg::Node& n) {
   const PrintParams& p = params;
-  ClipperLib::Paths grown, kept;
-  ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
-  off.AddPaths(outline_projection(rq, n), ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-  off.Execute(grown, p.g * kClip);
+  ClipperLib::Paths grown = clip::offset(outline_projection(rq, n), p.g), kept;
   for (const auto& f : n.fill) grown.push_back(to_path(f));
   ClipperLib::Clipper band;
   band.AddPaths(grown, ClipperLib::ptSubject, true);
@@ -656,11 +646,7 @@ std::vector<Ring> NativeEngine::outline_holes(const csg::Program& prog, const cs
   for (auto p : st_->outline_rings(rq, *n)) {
     if (ClipperLib::Orientation(p)) continue;
     ClipperLib::ReversePath(p);
-    ClipperLib::ClipperOffset off(2.0, 0.001 * kClip);
-    off.AddPath(p, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-    ClipperLib::Paths grown;
-    off.Execute(grown, grow * kClip);
-    for (const auto& g : grown) out.push_back(from_path(g));
+    for (const auto& g : clip::offset({p}, grow)) out.push_back(from_path(g));
   }
   return out;
 }
@@ -671,13 +657,7 @@ std::vector<Ring> NativeEngine::outline_inlets(const csg::Program& prog, const c
   using namespace ClipperLib;
   // Mitred (as the offset by g): a closing so leaves the outline's corners as they are and fills
   // what lies between its parts, and the tips of wedges sharper than 60 degrees between them.
-  auto offset = [](const Paths& in, double d, JoinType join) {
-    ClipperOffset off(2.0, 0.01 * kClip);
-    off.AddPaths(in, join, etClosedPolygon);
-    Paths out;
-    off.Execute(out, d * kClip);
-    return out;
-  };
+  auto offset = [](const Paths& in, double d, JoinType join) { return clip::offset(in, d, join, 2.0, 0.01); };
   const Paths outline = st_->outline_projection(rq, *n);
   Clipper c;
   c.AddPaths(offset(offset(outline, width / 2, jtMiter), -width / 2, jtMiter), ptSubject, true);
