@@ -376,7 +376,10 @@ NativeEngine& NativeEngine::at(const PrintParams& p) {
   for (const auto& e : others_)
     if (same_values(p, e->st_->params)) return *e;
   others_.push_back(std::make_unique<NativeEngine>(p, st_->has_target ? &st_->target_mesh : nullptr));
-  if (!planned_.empty()) others_.back()->plan_target(planned_);
+  // Planned alike, but the target's crops do not depend on the parameters: the same meshes, not
+  // cut again (they were a quarter of generate on bunny00, the ranges' corners cutting them 4 times more).
+  others_.back()->planned_ = planned_;
+  others_.back()->st_->crops = st_->crops;
   return *others_.back();
 }
 
