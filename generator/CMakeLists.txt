@@ -17,7 +17,7 @@ add_dependencies(popup90_resources popup90_resources_header)
 
 # One static library per layer, each linking only the layers below it (docs/ARCHITECTURE.md;
 # tests/layers.cmake fails the build's tests when a header of a higher layer is included):
-#   base -> geom -> model -> csg -> native | scad | verify -> build | products -> pipeline -> app
+#   base -> geom -> model -> csg | layout -> native | scad | verify -> build | products -> pipeline -> app
 # CGAL headers are slow to compile: only model/target_mesh.cpp, native/native_engine.cpp and
 # verify/fold_check.cpp include them.
 add_compile_definitions(POPUP90_VERSION="${PROJECT_VERSION}")
@@ -48,6 +48,7 @@ popup90_layer(model
           src/model/target_mesh.cpp
   PUBLIC popup90_geom PRIVATE CGAL::CGAL)
 popup90_layer(csg SOURCES src/csg/csg.cpp src/csg/node_key.cpp PUBLIC popup90_model)
+popup90_layer(layout SOURCES src/layout/auto_layout.cpp PUBLIC popup90_model)
 popup90_layer(native SOURCES src/native/native_engine.cpp PUBLIC popup90_csg PRIVATE CGAL::CGAL PkgConfig::polyclipping)
 popup90_layer(scad
   SOURCES src/scad/calibration_scad.cpp src/scad/openscad_runner.cpp src/scad/previews.cpp src/scad/scad_emitter.cpp
@@ -60,13 +61,13 @@ popup90_layer(build
 popup90_layer(products
   SOURCES src/products/report.cpp src/products/slicer.cpp src/products/svg.cpp src/products/threemf.cpp
   PUBLIC popup90_csg popup90_verify PRIVATE PkgConfig::libzip popup90_resources)
-popup90_layer(pipeline SOURCES src/pipeline/calibrate.cpp src/pipeline/pipeline.cpp
-  PUBLIC popup90_build popup90_native popup90_products popup90_scad popup90_verify)
+popup90_layer(pipeline SOURCES src/pipeline/auto_design.cpp src/pipeline/calibrate.cpp src/pipeline/pipeline.cpp
+  PUBLIC popup90_build popup90_layout popup90_native popup90_products popup90_scad popup90_verify)
 # Everything, for the CLI, the tests and the fuzz targets.
 add_library(popup90_core INTERFACE)
 target_link_libraries(popup90_core INTERFACE popup90_pipeline)
 
-add_executable(popup90 app/main.cpp app/common.cpp app/design_commands.cpp app/edit_commands.cpp app/terminal.cpp
+add_executable(popup90 app/main.cpp app/auto_command.cpp app/common.cpp app/design_commands.cpp app/edit_commands.cpp app/terminal.cpp
                        app/tune_commands.cpp app/watch.cpp)
 target_link_libraries(popup90 PRIVATE popup90_core CLI11::CLI11)
 target_compile_options(popup90 PRIVATE -Wall -Wextra)

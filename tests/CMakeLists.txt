@@ -24,7 +24,7 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/reference)
 
 add_executable(popup90_e2e unit/main.cpp e2e/test_render.cpp e2e/test_targets.cpp e2e/test_verify.cpp e2e/test_outputs.cpp
                            e2e/test_bad_inputs.cpp e2e/test_files.cpp e2e/test_golden.cpp e2e/test_limits.cpp e2e/test_design_loop.cpp e2e/test_tune.cpp
-                           e2e/test_customizer.cpp e2e/test_sweep.cpp)
+                           e2e/test_customizer.cpp e2e/test_sweep.cpp e2e/test_auto.cpp)
 target_link_libraries(popup90_e2e PRIVATE popup90_core doctest::doctest)
 target_compile_definitions(popup90_e2e PRIVATE ${TEST_DEFS} POPUP90_BIN="$<TARGET_FILE:popup90>")
 add_dependencies(popup90_e2e popup90)
@@ -48,6 +48,8 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "sweep.bunny|sweep: the bunny at*" "sweep.torus|sweep: the torus*" "sweep.double_torus|sweep: the double torus*"
              "sweep.tower|sweep: the tower*" "sweep.reference|sweep: the authors'*" "sweep.tutorial|sweep: the README tutorial*"
              "sweep.sunk|sweep: the bunny sunk*"
+             "auto.box|auto: a box against*" "auto.step|auto: a box on a box*" "auto.orientation|auto: a step on its side*"
+             "auto.refused|auto: refusals*"
              "tune.plate|tune: the calibration plate*" "tune.refused|tune: a calibration plate that*" "tune.profiles|tune: a profile*")
   string(REPLACE "|" ";" pair ${pair})
   list(GET pair 0 name)

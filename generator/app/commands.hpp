@@ -3,6 +3,7 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,22 @@ void add_design_commands(CLI::App& app, Command& chosen);  // check, verify, gen
 void add_edit_commands(CLI::App& app, Command& chosen);    // init, import-layout, add, resize, move, delete, list
 void add_watch_command(CLI::App& app, Command& chosen);    // watch
 void add_tune_commands(CLI::App& app, Command& chosen);    // calibrate, profile save | list | delete
+void add_auto_command(CLI::App& app, Command& chosen);     // auto
+
+// How init and auto place a target mesh in a new design.
+struct TargetPlacement {
+  std::string target, up = "z";
+  double scale = 1, margin = 5, behind = 0.4;
+  std::optional<double> size;  // largest extent in mm (instead of scale)
+  std::vector<double> rotate;  // rx, ry, rz degrees
+  bool no_repair = false;
+};
+void add_placement_options(CLI::App* sub,
+                           TargetPlacement& t);  // --up --rotate --scale --size --margin --behind --no-repair
+// A design for `out` (named `name`, or after the file) with its base fitted to the target placed
+// as `t` (no components); `placed` (if given) says how it was placed.
+Design design_for_target(const std::string& out, const std::string& name, const TargetPlacement& t,
+                         std::string* placed = nullptr);
 
 inline constexpr const char* kProfileHelp =
     "apply a saved print-parameter profile (popup90 profile list); -D wins over it";

@@ -24,11 +24,9 @@ namespace popup90::cli {
 namespace {
 
 struct InitArgs {
-  std::string out, target, up = "z", name, base;  // base "U,H,D" for a design without target
-  double scale = 1, margin = 5, behind = 0.4;
-  std::optional<double> size;  // largest extent in mm (instead of scale)
-  std::vector<double> rotate;  // rx, ry, rz degrees
-  bool force = false, allow_invalid = false, no_repair = false;
+  std::string out, name, base;  // base "U,H,D" for a design without target
+  TargetPlacement t;
+  bool force = false, allow_invalid = false;
 };
 
 struct EditArgs {
@@ -99,36 +97,47 @@ Base parse_base(const std::string& text) {
   return b;
 }
 
+Design design_for_target(const std::string& out, const std::string& name, const TargetPlacement& t,
+                         std::string* placed) {
+  Design d;
+  const std::string stem = fs::path(out).filename().string();
+  d.name = name.empty() ? stem.substr(0, stem.find('.')) : name;
+  d.source_path = out;
+  // Stored relative to the design file, so the folder can move.
+  std::error_code ec;
+  const fs::path rel = fs::relative(fs::absolute(t.target), fs::absolute(out).parent_path(), ec);
+  d.target = Target{
+      ec || rel.empty() ? fs::absolute(t.target).string() : rel.string(), t.scale, t.up, {0, 0, 0}, !t.no_repair};
+  if (!t.rotate.empty()) d.target->rotate = {t.rotate[0], t.rotate[1], t.rotate[2]};
+  if (t.size) {  // scaled so its largest extent (rotated, up) is the size asked
+    const Vec3 e = target_extent(d);
+    d.target->scale = *t.size / std::max({e.x, e.y, e.z});
+  }
+  TargetInfo info;
+  read_target(d, &info);
+  for (const auto& r : info.repairs) std::fprintf(stderr, "%s: repaired: %s\n", t.target.c_str(), r.c_str());
+  fit_base_to_target(d, info.bbox, t.margin, t.behind);
+  const Vec3 s = info.bbox.max - info.bbox.min;
+  if (placed)
+    *placed = "; target " + len(s.x) + " x " + len(s.y) + " x " + len(s.z) + " mm (" + std::to_string(info.triangles) +
+              " triangles), centred in X, " + len(t.behind * 100) + " % of its depth behind the wall, its bottom " +
+              len(kSink) + " mm below the floor";
+  return d;
+}
+
 int init(const InitArgs& a) {
   const FolderLock lock(a.out);
-  refuse_overwriting_input(a.out, a.target, "the target mesh");
+  refuse_overwriting_input(a.out, a.t.target, "the target mesh");
   if (file_exists(a.out) && !a.force) throw Error(a.out + ": exists; not overwriting it (use --force)");
   Design d;
-  std::string stem = fs::path(a.out).filename().string();
-  d.name = a.name.empty() ? stem.substr(0, stem.find('.')) : a.name;
-  d.source_path = a.out;
   std::string placed;
-  if (!a.target.empty()) {
-    // Stored relative to the design file, so the folder can move.
-    std::error_code ec;
-    const fs::path rel = fs::relative(fs::absolute(a.target), fs::absolute(a.out).parent_path(), ec);
-    d.target = Target{
-        ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up, {0, 0, 0}, !a.no_repair};
-    if (!a.rotate.empty()) d.target->rotate = {a.rotate[0], a.rotate[1], a.rotate[2]};
-    if (a.size) {  // scaled so its largest extent (rotated, up) is the size asked
-      const Vec3 e = target_extent(d);
-      d.target->scale = *a.size / std::max({e.x, e.y, e.z});
-    }
-    TargetInfo info;
-    read_target(d, &info);
-    for (const auto& r : info.repairs) std::fprintf(stderr, "%s: repaired: %s\n", a.target.c_str(), r.c_str());
-    fit_base_to_target(d, info.bbox, a.margin, a.behind);
-    const Vec3 s = info.bbox.max - info.bbox.min;
-    placed = "; target " + len(s.x) + " x " + len(s.y) + " x " + len(s.z) + " mm (" + std::to_string(info.triangles) +
-             " triangles), centred in X, " + len(a.behind * 100) + " % of its depth behind the wall, its bottom " +
-             len(kSink) + " mm below the floor";
+  if (!a.t.target.empty()) {
+    d = design_for_target(a.out, a.name, a.t, &placed);
   } else {
     if (a.base.empty()) throw Error("init: give --target MESH (the base is fitted to it) or --base U,H,D");
+    const std::string stem = fs::path(a.out).filename().string();
+    d.name = a.name.empty() ? stem.substr(0, stem.find('.')) : a.name;
+    d.source_path = a.out;
     const Base b = parse_base(a.base);
     d.base = {quantize(b.width), quantize(b.height), quantize(b.depth)};
   }
@@ -214,33 +223,37 @@ int import_layout(const ImportArgs& a) {
   return 0;
 }
 
+void add_placement_options(CLI::App* sub, TargetPlacement& t) {
+  sub->add_option("--up", t.up, "the target's axis that points up: x, -x, y, -y, z or -z (default z)")
+      ->check(CLI::IsMember(kUpAxes));
+  sub->add_option("--rotate", t.rotate,
+                  "rx,ry,rz: degrees about x, then y, then z (about the mesh's centre), before --up")
+      ->delimiter(',')
+      ->expected(3);
+  auto* scale =
+      sub->add_option("--scale", t.scale, "length factor from the mesh's unit to mm (default 1)")->check(positive());
+  sub->add_option("--size", t.size, "scale the target so its largest extent is this many mm")
+      ->check(positive())
+      ->excludes(scale);
+  sub->add_option("--margin", t.margin, "room around the target, mm (default 5)")->check(non_negative());
+  sub->add_option("--behind", t.behind,
+                  "share of the target's depth behind the wall, lost to the pop-up (default 0.4; "
+                  "the folds must cut into the target for its shape to be kept)")
+      ->check(between(0, 0.95));
+  sub->add_flag("--no-repair", t.no_repair,
+                "refuse an open or self-intersecting mesh instead of repairing it (stored in the design)");
+}
+
 void add_edit_commands(CLI::App& app, Command& chosen) {
   // The design loop (paper §4): init, add, resize, move, delete, list; and the prototype's layouts.
   const auto ia = std::make_shared<InitArgs>();
   auto* ini = app.add_subcommand("init", "start a design: a base fitted to the target (or --base), no components yet");
   ini->add_option("-o,--output", ia->out, "the new *.popup.json")->required();
-  ini->add_option("--target", ia->target, "target mesh (STL, OFF, OBJ, PLY, 3MF); the base fits its bounding box");
-  ini->add_option("--up", ia->up, "the target's axis that points up: x, -x, y, -y, z or -z (default z)")
-      ->check(CLI::IsMember(kUpAxes));
-  ini->add_option("--rotate", ia->rotate,
-                  "rx,ry,rz: degrees about x, then y, then z (about the mesh's centre), before --up")
-      ->delimiter(',')
-      ->expected(3);
-  auto* scale =
-      ini->add_option("--scale", ia->scale, "length factor from the mesh's unit to mm (default 1)")->check(positive());
-  ini->add_option("--size", ia->size, "scale the target so its largest extent is this many mm")
-      ->check(positive())
-      ->excludes(scale);
-  ini->add_option("--margin", ia->margin, "room around the target, mm (default 5)")->check(non_negative());
-  ini->add_option("--behind", ia->behind,
-                  "share of the target's depth behind the wall, lost to the pop-up (default 0.4; "
-                  "the folds must cut into the target for its shape to be kept)")
-      ->check(between(0, 0.95));
+  ini->add_option("--target", ia->t.target, "target mesh (STL, OFF, OBJ, PLY, 3MF); the base fits its bounding box");
+  add_placement_options(ini, ia->t);
   ini->add_option("--base", ia->base, "without a target: base size U,H,D in mm");
   ini->add_option("--name", ia->name, "design name (default: from the output file)");
   ini->add_flag("--force", ia->force, "overwrite an existing design file");
-  ini->add_flag("--no-repair", ia->no_repair,
-                "refuse an open or self-intersecting mesh instead of repairing it (stored in the design)");
   ini->add_flag("--allow-invalid", ia->allow_invalid,
                 "write it even when the base breaks a constraint (e.g. larger than the bed)");
   on_run(ini, chosen, [ia] { return init(*ia); });

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   cli::add_edit_commands(app, chosen);
   cli::add_watch_command(app, chosen);
   cli::add_tune_commands(app, chosen);
+  cli::add_auto_command(app, chosen);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

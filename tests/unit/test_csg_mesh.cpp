@@ -8,6 +8,8 @@
 #include "popup90/geom/coverage.hpp"
 #include "popup90/geom/mesh.hpp"
 #include "popup90/geom/projection.hpp"
+#include "popup90/layout/auto_layout.hpp"
+#include "popup90/model/constraints.hpp"
 #include "popup90/scad/scad_emitter.hpp"
 
 using namespace popup90;
@@ -184,4 +186,50 @@ TEST_CASE("surface coverage: a box target against itself, half of it, and nothin
   const auto outside = popup90::surface_coverage(cube, {&cube}, {{20, -30, 0}, {40, 0, 40}});
   CHECK(outside.in_base == 0);
   CHECK(outside.front_ratio() == 0);
+}
+
+TEST_CASE("voxelize: a box's cells are full where their centres are inside it") {
+  // A box x [1, 4], y [-3, 0], z [0.2, 2.2] on a 1 mm grid from (0, -4, 0): 3 x 3 x 2 full cells.
+  const popup90::Mesh box = box_mesh({1, -3, 0.2}, {4, 0, 2.2});
+  const popup90::VoxelGrid g = popup90::voxelize(box, {0, -4, 0}, 1.0, 5, 5, 4);
+  size_t full = 0;
+  for (size_t i = 0; i < 5; ++i)
+    for (size_t j = 0; j < 5; ++j)
+      for (size_t k = 0; k < 4; ++k) full += g.at(i, j, k);
+  CHECK(full == 3 * 3 * 2);
+  CHECK(g.at(1, 1, 1));   // centre (1.5, -2.5, 1.5)
+  CHECK(!g.at(0, 1, 1));  // x 0.5: outside
+  CHECK(!g.at(1, 0, 1));  // y -3.5: outside
+  CHECK(g.at(1, 1, 0));   // z 0.5
+  CHECK(!g.at(1, 1, 2));  // z 2.5: above it
+}
+
+TEST_CASE("automatic layout: one component carries a box's front, within the height cap") {
+  // A box standing on the floor (sunk 1 mm) and into the wall (5 mm behind it), 25 mm in front.
+  popup90::Design d;
+  d.name = "box";
+  d.base = {60, 45, 35};
+  d.target = popup90::Target{"box.stl", 1, "z", {0, 0, 0}, true};
+  const popup90::Mesh box = box_mesh({10, -25, -1}, {50, 5, 30});
+  const popup90::layout::Proposal p = popup90::layout::propose(d, box);
+  REQUIRE(p.components.size() >= 1);
+  CHECK(p.front >= 0.9);
+  CHECK(p.target_height == doctest::Approx(30));
+  // Every relief within the cap: T + relief <= 0.35 of the height.
+  CHECK(d.print.T + p.relief <= 0.35 * 30 + 1e-9);
+  for (const auto& c : p.components) {
+    CHECK(c.relief <= p.relief + 1e-9);
+    CHECK(c.c.height >= 2 * d.print.T);
+    CHECK(c.c.depth >= 2 * d.print.T);
+  }
+  d.components.clear();
+  for (const auto& c : p.components) d.components.push_back(c.c);
+  const popup90::Kinematics k(d);
+  CHECK(popup90::check_constraints(d, k).empty());
+  // The same proposal every time; a tighter cap keeps its reliefs shallower.
+  CHECK(popup90::layout::propose(d, box).front == p.front);
+  popup90::layout::Options tight;
+  tight.ratio_cap = 0.2;
+  const popup90::layout::Proposal t = popup90::layout::propose(d, box, tight);
+  CHECK(d.print.T + t.relief <= 0.2 * 30 + 1e-9);
 }

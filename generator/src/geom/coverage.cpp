@@ -90,10 +90,8 @@ class Grid {
 
 }  // namespace
 
-SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mesh*>& popup, const Box3& base,
-                                 double within, size_t samples, uint64_t seed) {
-  SurfaceCoverage r;
-  r.within = within;
+std::vector<SurfaceSample> surface_samples(const Mesh& target, const Box3& base, size_t samples, uint64_t seed) {
+  std::vector<SurfaceSample> out;
   std::vector<double> area(target.triangles.size());
   double total = 0;
   for (size_t i = 0; i < area.size(); ++i) {
@@ -101,17 +99,11 @@ SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mes
     total += 0.5 * glm::length(glm::cross(t[1] - t[0], t[2] - t[0]));
     area[i] = total;
   }
-  if (total <= 0 || samples == 0) return r;
+  if (total <= 0) return out;
   // Rays toward -y meet the triangles binned by their x-z extent; cells of about 1/100 of it.
   const double span = std::max(base.max.x - base.min.x, base.max.z - base.min.z);
   Grid rays(std::max(span / 100, 0.25), true);
   for (size_t i = 0; i < target.triangles.size(); ++i) rays.add(corners(target, target.triangles[i]), uint32_t(i));
-  std::vector<Tri> tris;
-  for (const Mesh* m : popup)
-    for (const auto& t : m->triangles) tris.push_back(corners(*m, t));
-  Grid close(std::max(2 * within, 0.5), false);
-  for (size_t i = 0; i < tris.size(); ++i) close.add(tris[i], uint32_t(i));
-
   // Uniform doubles from the raw 64-bit stream: the same on every standard library.
   std::mt19937_64 rng(seed);
   auto uniform = [&] { return double(rng() >> 11) * 0x1.0p-53; };
@@ -122,12 +114,10 @@ SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mes
     const Tri t = corners(target, target.triangles[i]);
     const double s = std::sqrt(uniform()), u = uniform();
     const Vec3 p = t[0] * (1 - s) + t[1] * (s * (1 - u)) + t[2] * (s * u);
-    ++r.samples;
     const double e = 1e-9;
     if (p.x < base.min.x - e || p.x > base.max.x + e || p.y < base.min.y - e || p.y > base.max.y + e ||
         p.z < base.min.z - e || p.z > base.max.z + e)
       continue;
-    ++r.in_base;
     // Seen from the front: facing it (a face along y, as a box's side, is seen edge-on) and not
     // hidden by the target's other parts.
     const Vec3 n = glm::cross(t[1] - t[0], t[2] - t[0]);
@@ -143,18 +133,42 @@ SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mes
         }
       }
     }
+    out.push_back({p, front, uint32_t(i)});
+  }
+  return out;
+}
+
+SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mesh*>& popup, const Box3& base,
+                                 double within, size_t samples, uint64_t seed) {
+  SurfaceCoverage r;
+  r.within = within;
+  std::vector<Tri> tris;
+  for (const Mesh* m : popup)
+    for (const auto& t : m->triangles) tris.push_back(corners(*m, t));
+  Grid close(std::max(2 * within, 0.5), false);
+  for (size_t i = 0; i < tris.size(); ++i) close.add(tris[i], uint32_t(i));
+  bool any_area = false;
+  for (const auto& t : target.triangles) {
+    const Tri c = corners(target, t);
+    any_area |= glm::length(glm::cross(c[1] - c[0], c[2] - c[0])) > 0;
+  }
+  if (!any_area || samples == 0) return r;
+  r.samples = samples;
+  std::vector<uint32_t> cand;
+  for (const SurfaceSample& s : surface_samples(target, base, samples, seed)) {
+    ++r.in_base;
     bool covered = false;
-    close.near(p - Vec3(within), p + Vec3(within), cand);
+    close.near(s.p - Vec3(within), s.p + Vec3(within), cand);
     for (const uint32_t j : cand) {
-      const Vec3 q = closest_on(tris[j], p);
-      if (glm::dot(q - p, q - p) <= within * within) {
+      const Vec3 q = closest_on(tris[j], s.p);
+      if (glm::dot(q - s.p, q - s.p) <= within * within) {
         covered = true;
         break;
       }
     }
     r.covered += covered;
-    r.front += front;
-    r.front_covered += front && covered;
+    r.front += s.front;
+    r.front_covered += s.front && covered;
   }
   return r;
 }

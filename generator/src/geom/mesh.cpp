@@ -379,6 +379,18 @@ size_t voxels_in(const std::vector<std::pair<double, double>>& iv, double z0, do
 }
 }  // namespace
 
+VoxelGrid voxelize(const Mesh& m, const Vec3& origin, double h, size_t nx, size_t ny, size_t nz) {
+  VoxelGrid g{origin, h, nx, ny, nz, std::vector<uint8_t>(nx * ny * nz, 0)};
+  const ColumnIndex index(m, origin.x, origin.y, h, nx, ny);
+  std::vector<char> col(nz);
+  for (size_t ix = 0; ix < nx; ++ix)
+    for (size_t iy = 0; iy < ny; ++iy) {
+      voxels_in(index.column(ix, iy), origin.z, h, nz, col);
+      std::copy(col.begin(), col.end(), g.full.begin() + static_cast<long>((ix * ny + iy) * nz));
+    }
+  return g;
+}
+
 VoxelCompare voxel_compare(const Mesh& a, const Mesh& b, double h) {
   const Box3 ba = analyze(a).bbox, bb = analyze(b).bbox;
   const Vec3 lo = glm::min(ba.min, bb.min) - Vec3(h), hi = glm::max(ba.max, bb.max) + Vec3(h);

@@ -72,6 +72,10 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   Design d = load_design(design_path);
   set_print_values(d.print, overrides);
   check_print_params(d.print, overrides.empty() ? design_path + ": print." : "");
+  return prepare(std::move(d), progress, upto, targets);
+}
+
+Prepared prepare(Design d, Progress* progress, Upto upto, TargetCache* targets) {
   Kinematics k(d);
   Prepared p{d, k, std::nullopt, {}, check_constraints(d, k), {}, {}, 0, nullptr};
   if (d.target) {
@@ -89,6 +93,19 @@ Prepared prepare(const std::string& design_path, const std::map<std::string, dou
   p.min_length = std::isfinite(m) ? std::floor(m * 1000) / 1000 : std::min(d.base.height, d.base.depth);
   if (upto == Upto::program) build(p, progress);
   return p;
+}
+
+std::vector<Mesh> posed_bodies(const Prepared& p, double theta) {
+  std::vector<Mesh> out;
+  for (size_t i = 0; i < p.program.patches.size(); ++i) {
+    const PatchRef ref = p.program.patches[i].ref;
+    const Pose to90 = p.kin.pose(ref, 180.0).inverse();
+    const Pose pose = theta == 90 ? to90 : to90.then(p.kin.pose(ref, theta));  // cos 90° is not 0 in doubles
+    Mesh m = p.engine->eval(p.program, p.program.patches[i].body).mesh();
+    for (auto& v : m.vertices) v = pose.apply(v);
+    out.push_back(std::move(m));
+  }
+  return out;
 }
 
 FoldCheck fold_check(const Prepared& p, const FoldCheckOptions& o) {
@@ -252,18 +269,6 @@ bool same_box(const Box3& a, const Box3& b) {
 }
 
 // Every patch body the native engine made, posed rigidly at θ.
-std::vector<Mesh> posed_bodies(const Prepared& p, double theta) {
-  std::vector<Mesh> out;
-  for (size_t i = 0; i < p.program.patches.size(); ++i) {
-    const PatchRef ref = p.program.patches[i].ref;
-    const Pose to90 = p.kin.pose(ref, 180.0).inverse();
-    const Pose pose = theta == 90 ? to90 : to90.then(p.kin.pose(ref, theta));  // cos 90° is not 0 in doubles
-    Mesh m = p.engine->eval(p.program, p.program.patches[i].body).mesh();
-    for (auto& v : m.vertices) v = pose.apply(v);
-    out.push_back(std::move(m));
-  }
-  return out;
-}
 
 // The extent of the pop-up at θ.
 Box3 posed_extent(const Prepared& p, double theta) {

@@ -20,6 +20,16 @@ struct SurfaceCoverage {
   double all_ratio() const { return in_base ? double(covered) / double(in_base) : 0; }
 };
 
+// Points drawn on `target` uniformly by area (fixed `seed`), those inside `base` kept, each
+// with whether it is front-visible (as SurfaceCoverage counts them).
+struct SurfaceSample {
+  Vec3 p;
+  bool front = false;
+  uint32_t triangle = 0;
+};
+std::vector<SurfaceSample> surface_samples(const Mesh& target, const Box3& base, size_t samples = 50000,
+                                           uint64_t seed = 1);
+
 // `samples` points on `target` (fixed `seed`: the same figure every run), those inside `base`
 // kept; covered when the surface of one of the `popup` meshes passes within `within` mm.
 SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mesh*>& popup, const Box3& base,

@@ -59,6 +59,17 @@ struct VoxelCompare {
 };
 VoxelCompare voxel_compare(const Mesh& a, const Mesh& b, double h);
 
+// Occupancy of a closed mesh on an h-grid of nx × ny × nz cells from `origin` (a cell is full
+// when its centre is inside, by the vertical ray through it, as voxel_compare counts).
+struct VoxelGrid {
+  Vec3 origin{0};
+  double h = 1;
+  size_t nx = 0, ny = 0, nz = 0;
+  std::vector<uint8_t> full;  // [(ix * ny + iy) * nz + iz]
+  bool at(size_t ix, size_t iy, size_t iz) const { return full[(ix * ny + iy) * nz + iz] != 0; }
+};
+VoxelGrid voxelize(const Mesh& m, const Vec3& origin, double h, size_t nx, size_t ny, size_t nz);
+
 // Volumes by vertical rays through the centres of an h × h grid over `box` (exact in z, clipped
 // to the box): of A (the union of the meshes `a`), of B, and of A ∩ B.
 struct OverlapVolumes {

@@ -46,6 +46,10 @@ struct TargetCache {
 // CSG program (the generator's decisions), telling `progress` (null: nobody) what it builds.
 Prepared prepare(const std::string& design_path, const std::map<std::string, double>& overrides = {},
                  Progress* progress = nullptr, Upto upto = Upto::program, TargetCache* targets = nullptr);
+// The same for a design in memory (its print parameters checked; source_path places its target).
+Prepared prepare(Design d, Progress* progress = nullptr, Upto upto = Upto::program, TargetCache* targets = nullptr);
+// The patch bodies the native engine evaluates, posed at θ (90: the designed state).
+std::vector<Mesh> posed_bodies(const Prepared& p, double theta);
 // Builds p.program (what prepare does with Upto::program) and gives p its native engine: `reuse`
 // if it serves the design's print parameters and target (watch: the solids of the last build that
 // an edit did not change are found again), else a new one.

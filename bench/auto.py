@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""popup90 auto over real meshes (issue 16): front surface coverage, Table 1 ratio, components, seconds.
+
+Usage: python3 bench/auto.py [--ratio R] [--only NAME]   (after scripts/build.sh)
+Meshes: npm's Stanford bunny (examples/bunny/bunny.off, made by scripts/make_targets.sh) and
+Debian libcgal-demo's meshes (data.tar.gz), each `popup90 auto MESH --size 90` with the orientation
+chosen by auto; then `popup90 verify` (fold check and printability) and a native render whose
+report gives the figures (SPEC section 7). Writes bench/AUTO.md.
+"""
+import argparse, json, os, platform, statistics, subprocess, sys, tarfile, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+POPUP = os.path.join(ROOT, "build", "generator", "popup90")
+WORK = os.path.join(ROOT, "build", "bench_auto")
+DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
+CGAL_MESHES = ["elephant", "armadillo", "homer", "knot1", "double-torus-example", "bear", "cow", "camel", "dino",
+               "elk", "bull", "pig", "triceratops", "mushroom", "cactus"]
+
+
+def meshes():
+    out = [("bunny", os.path.join(ROOT, "examples", "bunny", "bunny.off"))]
+    os.makedirs(WORK, exist_ok=True)
+    with tarfile.open(DATA) as t:
+        for name in CGAL_MESHES:
+            path = os.path.join(WORK, name + ".off")
+            if not os.path.exists(path):
+                with open(path, "wb") as f:
+                    f.write(t.extractfile("data/meshes/" + name + ".off").read())
+            out.append((name, path))
+    return out
+
+
+def triangles(path):
+    with open(path) as f:
+        head = [w for line in f for w in line.split() if not line.startswith("#")][:4]
+    return int(head[2]) if head[0] == "OFF" else int(head[1])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--ratio", type=float, default=0.35)
+    ap.add_argument("--only", default="")
+    a = ap.parse_args()
+    rows = []
+    for name, path in meshes():
+        if a.only and a.only not in name:
+            continue
+        design = os.path.join(WORK, name + ".popup.json")
+        t0 = time.monotonic()
+        p = subprocess.run([POPUP, "auto", path, "-o", design, "--size", "90", "--ratio", str(a.ratio), "--force", "-q"],
+                           capture_output=True, text=True)
+        seconds = time.monotonic() - t0
+        if p.returncode != 0:
+            rows.append((name, path, None, p.stderr.strip().splitlines()[-1]))
+            continue
+        v = subprocess.run([POPUP, "verify", design], capture_output=True, text=True)
+        stl = os.path.join(WORK, "out", name + ".stl")
+        r = subprocess.run([POPUP, "render", design, "--engine", "native", "-o", stl, "--force"], capture_output=True,
+                           text=True)
+        rep = json.load(open(stl[:-4] + ".report.json")) if r.returncode == 0 else None
+        d = json.load(open(design))
+        orient = next((l.split("orientation: ")[1].split(" (")[0] for l in p.stderr.splitlines()
+                       if l.startswith("orientation: ")), "")
+        rows.append((name, path, dict(front=rep["coverage"]["surface"]["front"] if rep else float("nan"),
+                                      all=rep["coverage"]["surface"]["all"] if rep else float("nan"),
+                                      ratio=rep["table1"]["ratio"] if rep else float("nan"),
+                                      components=len(d["components"]), seconds=seconds,
+                                      verify="clean" if v.returncode == 0 else "NOT clean",
+                                      render="one closed manifold piece" if r.returncode == 0 else "failed",
+                                      orientation=orient), ""))
+        print(name, rows[-1][2], file=sys.stderr)
+    fronts = [x[2]["front"] for x in rows if x[2]]
+    lines = ["# popup90 auto: automatic layout over real meshes (issue 16)", "",
+             f"Machine: {os.cpu_count()} cores; {platform.platform()}. Command: `python3 bench/auto.py --ratio {a.ratio}`",
+             "(each mesh `popup90 auto MESH --size 90`, orientation chosen by auto; seconds: the whole command, reading",
+             "and repairing the mesh included; then `popup90 verify` and a native render, whose report gives the figures).",
+             "", "| mesh | triangles | orientation chosen | components | front coverage | all surface | ratio | seconds | verify |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name, path, x, err in rows:
+        if not x:
+            lines.append(f"| {name} | {triangles(path)} | - | - | - | - | - | - | auto failed: {err} |")
+            continue
+        lines.append(f"| {name} | {triangles(path)} | {x['orientation']} | {x['components']} | {x['front']:.3f} | "
+                     f"{x['all']:.3f} | {x['ratio']:.3f} | {x['seconds']:.1f} | {x['verify']}, {x['render']} |")
+    if fronts:
+        lines += ["", f"Median front coverage {statistics.median(fronts):.3f}, minimum {min(fronts):.3f} over {len(fronts)} "
+                  f"meshes; every ratio <= {a.ratio}: {all(x[2]['ratio'] <= a.ratio + 1e-9 for x in rows if x[2])}."]
+    with open(os.path.join(ROOT, "bench", "AUTO.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

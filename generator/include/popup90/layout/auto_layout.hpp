@@ -1,0 +1,47 @@
+// Automatic layout (issue 16; ../shared/reference/autolayout-notes.md §4): a component tree for a
+// placed target, found on a voxel model of it, never by the exact engine. Per x-column of the
+// base the model knows, for every V plane depth and H plane height, how much front-visible
+// surface (SPEC §7's samples) the patch's relief would carry and how deep that relief would be;
+// a 1-D segmentation DP along the fold picks the components of one fold (disjoint x segments,
+// one corner each), and runs again on each new H fold for the components standing on it.
+// The print-height cap holds by construction (every relief no deeper than the cap allows); the
+// constraints of model/constraints.hpp are kept by the candidate sets and checked afterwards.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "popup90/geom/mesh.hpp"
+#include "popup90/model/design.hpp"
+
+namespace popup90::layout {
+
+struct Options {
+  int max_components = 12;
+  double ratio_cap = 0.35;  // flat print height / target height (Table 1)
+  double voxel = 0;         // mm; 0: the base's largest side / 150, at least 0.5
+  size_t samples = 50000;   // surface samples (SPEC §7)
+  uint64_t seed = 1;
+  int levels = 3;  // root components, then components on their H folds, and so on
+};
+
+// One component of a proposal, with what the model expects of it.
+struct Planned {
+  Component c;
+  double gain = 0;    // share of the front-visible surface it adds (its own less what its parent loses)
+  double relief = 0;  // its deepest relief (mm)
+  bool leaf = true;
+};
+struct Proposal {
+  std::vector<Planned> components;  // parents before children; ids 1, 2, ... in this order
+  double front = 0;                 // predicted front coverage
+  double relief = 0;                // deepest relief (mm): the print is T + relief tall
+  double target_height = 0;         // of the target within the base box (mm)
+  double voxel = 0;
+  size_t front_samples = 0;
+};
+
+// `d`: base, target placement and print parameters (its components are ignored); `target`: the
+// placed target (load_target(d)). Deterministic for the same inputs.
+Proposal propose(const Design& d, const Mesh& target, const Options& o = {});
+
+}  // namespace popup90::layout

@@ -1,0 +1,289 @@
+#include "popup90/pipeline/auto_design.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "popup90/base/error.hpp"
+#include "popup90/model/constraints.hpp"
+#include "popup90/model/design_edit.hpp"
+#include "popup90/model/target_mesh.hpp"
+#include "popup90/pipeline/pipeline.hpp"
+#include "popup90/verify/printability.hpp"
+
+namespace popup90 {
+
+namespace {
+
+Box3 bbox_of(const Mesh& m) {
+  Box3 b{Vec3(1e300), Vec3(-1e300)};
+  for (const auto& v : m.vertices) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
+  return b;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The planned components still in the tree, as the design's components (ids kept).
+std::vector<Component> components_of(const std::vector<layout::Planned>& tree) {
+  std::vector<Component> out;
+  for (const auto& p : tree) out.push_back(p.c);
+  return out;
+}
+
+bool is_leaf(const std::vector<layout::Planned>& tree, int id) {
+  return std::none_of(tree.begin(), tree.end(), [&](const layout::Planned& p) { return p.c.parent == id; });
+}
+
+int parent_of(const std::vector<layout::Planned>& tree, int id) {
+  for (const auto& p : tree)
+    if (p.c.id == id) return p.c.parent;
+  return 0;
+}
+
+// Removes component `id` and its descendants; returns how many.
+size_t drop_subtree(std::vector<layout::Planned>& tree, int id) {
+  std::vector<int> gone{id};
+  for (size_t i = 0; i < gone.size(); ++i)
+    for (const auto& p : tree)
+      if (p.c.parent == gone[i]) gone.push_back(p.c.id);
+  const size_t before = tree.size();
+  std::erase_if(tree, [&](const layout::Planned& p) { return std::count(gone.begin(), gone.end(), p.c.id) > 0; });
+  return before - tree.size();
+}
+
+// The leaf that adds least, preferring those `named` (ids a failure names), else any leaf.
+int weakest_leaf(const std::vector<layout::Planned>& tree, const std::vector<int>& named) {
+  int best = 0;
+  double gain = 1e300;
+  for (int pass = 0; pass < 2 && best == 0; ++pass)
+    for (const auto& p : tree) {
+      if (!is_leaf(tree, p.c.id)) continue;
+      if (pass == 0 && std::find(named.begin(), named.end(), p.c.id) == named.end()) continue;
+      if (p.gain < gain) gain = p.gain, best = p.c.id;
+    }
+  return best;
+}
+
+// Component ids in a patch name ("the vertical patch of component 3", "V3", ...): every number
+// that is an id of the tree.
+std::vector<int> ids_in(const std::string& text, const std::vector<layout::Planned>& tree) {
+  std::vector<int> out;
+  for (size_t i = 0; i < text.size();) {
+    if (!std::isdigit(static_cast<unsigned char>(text[i]))) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
+    const int id = std::stoi(text.substr(i, j - i));
+    if (std::any_of(tree.begin(), tree.end(), [&](const layout::Planned& p) { return p.c.id == id; }))
+      out.push_back(id);
+    i = j;
+  }
+  return out;
+}
+
+// The orientations whose layouts cover most, best first (the first of equals first), each with
+// its design (the base fitted to it): the target read once (repaired, scaled) and placed each way
+// as load_target would, all scored on a coarse model, the best four again at the search's own.
+std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d, const layout::Options& o,
+                                                                const AutoPlacement& a, Progress& pr) {
+  Design raw = d;
+  raw.target->up = "z", raw.target->rotate = {0, 0, 0}, raw.target->translate = {0, 0, 0};
+  const Mesh m0 = read_target(raw);
+  const Box3 b0 = bbox_of(m0);
+  const Vec3 centre = (b0.min + b0.max) * 0.5;
+  layout::Options coarse = o;
+  coarse.samples = std::min<size_t>(o.samples, 10000);
+  const Vec3 e = b0.max - b0.min;
+  // Half the search's resolution (auto_layout.hpp: the base's largest side / 150, at least 0.5 mm).
+  coarse.voxel = std::max(1.0, std::max({e.x, e.y, e.z}) / 75);
+  const std::vector<Orientation> all = orientations();
+  struct Way {
+    Design d;
+    Mesh placed;
+    double front = 0;
+  };
+  auto place = [&](const Orientation& q) {
+    Way w{d, m0, 0};
+    w.d.target->up = q.up, w.d.target->rotate = q.rotate;
+    const glm::dmat3 turn = target_rotation(*w.d.target);
+    for (auto& v : w.placed.vertices) v = up_to_z(q.up, turn * (v - centre) + centre);
+    fit_base_to_target(w.d, bbox_of(w.placed), a.margin, a.behind);
+    const Vec3 shift(w.d.target->translate[0], w.d.target->translate[1], w.d.target->translate[2]);
+    for (auto& v : w.placed.vertices) v += shift;
+    return w;
+  };
+  // Coarse first; the best few again at the search's own resolution (a coarse model's hinges
+  // meet the target more easily).
+  std::vector<std::pair<double, size_t>> coarse_front;
+  for (size_t n = 0; n < all.size(); ++n) {
+    pr.status("choosing the orientation: " + all[n].str(), n, all.size() + 4);
+    const Way w = place(all[n]);
+    coarse_front.emplace_back(-layout::propose(w.d, w.placed, coarse).front, n);
+  }
+  std::stable_sort(coarse_front.begin(), coarse_front.end());
+  std::vector<std::pair<double, size_t>> fine;
+  for (size_t k = 0; k < std::min<size_t>(4, coarse_front.size()); ++k) {
+    const size_t n = coarse_front[k].second;
+    pr.status("choosing the orientation: " + all[n].str() + " (finer)", all.size() + k, all.size() + 4);
+    const Way w = place(all[n]);
+    fine.emplace_back(-layout::propose(w.d, w.placed, o).front, n);
+  }
+  std::stable_sort(fine.begin(), fine.end());
+  std::vector<std::pair<Orientation, Design>> out;
+  for (const auto& [score, n] : fine) out.emplace_back(all[n], place(all[n]).d);
+  return out;
+}
+
+}  // namespace
+
+std::string Orientation::str() const {
+  const double turn = rotate[0] + rotate[1] + rotate[2];
+  return "up " + up + (turn != 0 ? ", turned " + fmt_len(turn) + " degrees about it" : "");
+}
+
+std::vector<Orientation> orientations() {
+  std::vector<Orientation> out;
+  for (const char* up : {"z", "y", "x", "-z", "-y", "-x"})
+    for (const double f : {0.0, 90.0, 180.0, 270.0}) {
+      Orientation q{up, {0, 0, 0}};
+      q.rotate[std::string(up).back() - 'x'] = f;
+      out.push_back(q);
+    }
+  return out;
+}
+
+namespace {
+
+// The layout of one placement: proposed, then confirmed (see auto_design.hpp).
+AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
+  AutoResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  TargetCache targets;
+  d.components.clear();
+  pr.status("reading the target");
+  const Prepared empty = prepare(d, nullptr, Upto::checks, &targets);
+  pr.status("searching a layout (voxel model)");
+  r.proposal = layout::propose(d, *empty.target, o);
+  r.search_seconds = seconds_since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<layout::Planned> tree = r.proposal.components;
+  const double cap = o.ratio_cap;
+  const Box3 base{{0, -d.base.depth, 0}, {d.base.width, 0, d.base.height}};
+  r.target_height = std::clamp(empty.target_info.bbox.max.z, 0.0, d.base.height) -
+                    std::clamp(empty.target_info.bbox.min.z, 0.0, d.base.height);
+  for (;;) {
+    d.components = components_of(tree);
+    const Kinematics k(d);
+    const std::vector<Violation> v = check_constraints(d, k);
+    if (!v.empty()) {
+      const int id = v.front().component;
+      if (id == 0) throw Error(d.source_path + ": automatic layout: " + v.front().str());
+      const size_t n = drop_subtree(tree, id);
+      r.dropped.push_back("component " + std::to_string(id) + (n > 1 ? " and what stands on it" : "") + ": " +
+                          v.front().str());
+      continue;
+    }
+    r.confirmations++;
+    pr.status("confirming " + std::to_string(tree.size()) + " components (build, fold check, print)",
+              size_t(r.confirmations), 0);
+    Prepared p = prepare(d, nullptr, Upto::program, &targets);
+    const Mesh print = as_stored(p.engine->print(p.program));
+    const Printability pa = check_printability(p.kin, p.design.print, print);
+    const FoldCheck fc = fold_check(p);
+    const MeshReport mr = analyze(print);
+    const double height = mr.bbox.max.z - mr.bbox.min.z;
+    std::string problem;
+    std::vector<int> named;
+    if (!fc.ok()) {
+      const FoldContact& c = fc.interferences.front();
+      problem = "fold check: " + c.a + " meets " + c.b;
+      named = ids_in(c.a + " " + c.b, tree);
+    } else if (!pa.ok()) {
+      problem = "printability: " + pa.problems.front();
+      named = ids_in(pa.problems.front(), tree);
+    } else if (const auto fb = std::find_if(p.notes.patches.begin(), p.notes.patches.end(),
+                                            [&](const auto& kv) {
+                                              return kv.second.shape == PatchNotes::Shape::fallback &&
+                                                     is_leaf(tree, kv.first.component) &&
+                                                     parent_of(tree, kv.first.component) != 0;
+                                            });
+               fb != p.notes.patches.end()) {
+      // A leaf standing on another that the target would not trim keeps its rectangle, sticking
+      // out of the model: not worth its place (a root's or a parent's is kept, and said).
+      problem = std::string(to_string(fb->first.kind)) + " patch keeps its rectangle: " + fb->second.why;
+      named = {fb->first.component};
+    } else if (r.target_height > 0 && height / r.target_height > cap + 1e-9) {
+      problem = "the print would be " + fmt_len(height) + " mm tall (ratio " + fmt_len(height / r.target_height) +
+                " > " + fmt_len(cap) + ")";
+      // The deepest relief first.
+      double deepest = -1;
+      int id = 0;
+      for (const auto& q : tree)
+        if (is_leaf(tree, q.c.id) && q.relief > deepest) deepest = q.relief, id = q.c.id;
+      if (id) named = {id};
+    }
+    if (problem.empty()) {
+      r.design = d;
+      // Ids 1, 2, ... in tree order (parents first), as `add` would have numbered them.
+      std::vector<std::pair<int, int>> ids;
+      for (size_t i = 0; i < r.design.components.size(); ++i) ids.emplace_back(r.design.components[i].id, int(i) + 1);
+      auto renumber = [&](int id) {
+        for (auto [from, to] : ids)
+          if (from == id) return to;
+        return 0;
+      };
+      for (auto& c : r.design.components) c.id = renumber(c.id), c.parent = renumber(c.parent);
+      r.print_height = height;
+      r.fallbacks = p.notes.stats.fallbacks;
+      r.closest = fc.closest;
+      pr.status("measuring the surface coverage");
+      const std::vector<Mesh> bodies = posed_bodies(p, 90);
+      std::vector<const Mesh*> parts;
+      for (const auto& m : bodies) parts.push_back(&m);
+      r.surface = surface_coverage(*p.target, parts, base, 1.0, o.samples, o.seed);
+      break;
+    }
+    if (tree.empty()) throw Error(d.source_path + ": automatic layout: even the bare base fails: " + problem);
+    const int id = weakest_leaf(tree, named);
+    drop_subtree(tree, id);
+    r.dropped.push_back("component " + std::to_string(id) + ": " + problem);
+  }
+  r.confirm_seconds = seconds_since(t1);
+  return r;
+}
+
+}  // namespace
+
+AutoResult auto_design(Design d, const layout::Options& o, const AutoPlacement* choose, Progress* progress) {
+  Progress& pr = or_silent(progress);
+  if (!d.target) throw Error(d.source_path + ": automatic layout needs a target mesh");
+  if (!choose) {
+    AutoResult r = lay_out(d, o, pr);
+    pr.finish();
+    return r;
+  }
+  // The best orientation whose layout the pipeline confirms with a component at least (the
+  // next one when every component of the best was dropped); else the best one's bare base.
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto ranked = ranked_orientations(d, o, *choose, pr);
+  const double ranking = seconds_since(t0);
+  AutoResult first;
+  for (size_t k = 0; k < std::min<size_t>(3, ranked.size()); ++k) {
+    AutoResult r = lay_out(ranked[k].second, o, pr);
+    r.orientation = ranked[k].first.str();
+    r.search_seconds += ranking;
+    if (k > 0) r.dropped.insert(r.dropped.begin(), "orientation " + first.orientation + ": every component");
+    if (!r.design.components.empty() || k + 1 == std::min<size_t>(3, ranked.size())) {
+      pr.finish();
+      return k == 0 || !r.design.components.empty() ? r : first;
+    }
+    if (k == 0) first = r;
+  }
+  pr.finish();
+  return first;
+}
+
+}  // namespace popup90

@@ -1,0 +1,127 @@
+// popup90 auto on targets whose best layout is known by construction: a box (one component
+// carries its whole front), a box on a box set back (the front faces lie further apart than the
+// height cap allows one relief: a component on a component), the same lying on its side (the
+// orientation is chosen: at least as good as the one given). Every design auto writes passes check and verify, prints
+// as one closed manifold piece, and reproduces the front faces within the height cap.
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "checks.hpp"
+#include "popup90/model/design_json.hpp"
+
+namespace popup90::test {
+
+namespace {
+
+// A prism along x over a star-shaped polygon in (y, z) (seen from its first point), closed.
+Mesh prism_x(const std::vector<std::array<double, 2>>& poly, double x0, double x1) {
+  Mesh m;
+  const uint32_t n = uint32_t(poly.size());
+  for (const double x : {x0, x1})
+    for (const auto& p : poly) m.vertices.push_back({x, p[0], p[1]});
+  for (uint32_t i = 1; i + 1 < n; ++i) {
+    m.triangles.push_back({0, i + 1, i});          // x0 cap, facing -x
+    m.triangles.push_back({n, n + i, n + i + 1});  // x1 cap
+  }
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t j = (i + 1) % n;
+    m.triangles.push_back({i, j, n + j});
+    m.triangles.push_back({i, n + j, n + i});
+  }
+  if (analyze(m).volume < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+// A step: a box 30 deep and 20 high, and on it one 12 deep, 20 higher, flush at the back (up z,
+// front -y). Placed with 0.1 of its depth behind the wall (--behind 0.1), both front faces stand
+// in front of it, 18 mm apart.
+Mesh step_mesh() { return prism_x({{0, 0}, {-30, 0}, {-30, 20}, {-12, 20}, {-12, 40}, {0, 40}}, 0, 40); }
+
+struct Outcome {
+  Design design;
+  nlohmann::json report;
+  std::string log;
+};
+
+// auto, then check, verify and a native render with its report.
+Outcome auto_and_render(const std::string& mesh_file, const std::string& args) {
+  const std::string bin = POPUP90_BIN, design = "auto.popup.json";
+  const Cmd a = run(bin + " auto " + mesh_file + " -o " + design + " --force " + args);
+  INFO(a.out);
+  REQUIRE(a.rc == 0);
+  const Cmd c = run(bin + " check " + design);
+  CHECK_MESSAGE(c.rc == 0, c.out);
+  const Cmd v = run(bin + " verify " + design);
+  CHECK_MESSAGE(v.rc == 0, v.out);
+  const Cmd r = run(bin + " render " + design + " --engine native -o out/auto.stl --force");
+  INFO(r.out);
+  REQUIRE(r.rc == 0);
+  const MeshReport mr = analyze(read_stl("out/auto.stl"));
+  CHECK(mr.closed_manifold());
+  CHECK(mr.components == 1);
+  return {load_design(design), nlohmann::json::parse(read_text_file("out/auto.report.json")), a.out};
+}
+
+}  // namespace
+
+TEST_CASE("auto: a box against the wall is carried whole by one component") {
+  write_stl_binary("box.stl", prism_x({{0, 0}, {-25, 0}, {-25, 30}, {0, 30}}, 0, 40));
+  const Outcome o = auto_and_render("box.stl", "--up z");
+  CHECK(o.design.components.size() >= 1);
+  const double front = o.report["coverage"]["surface"]["front"], ratio = o.report["table1"]["ratio"];
+  CHECK(front >= 0.97);
+  CHECK(ratio <= 0.35);
+}
+
+TEST_CASE("auto: a box on a box set back needs a component standing on one") {
+  write_stl_binary("step.stl", step_mesh());
+  const Outcome o = auto_and_render("step.stl", "--up z --behind 0.1");
+  const double front = o.report["coverage"]["surface"]["front"], ratio = o.report["table1"]["ratio"];
+  INFO(o.log);
+  CHECK(front >= 0.95);
+  CHECK(ratio <= 0.35);
+  // One relief over both front faces would be 18 mm deep, more than the cap leaves (0.35 of the
+  // 39 mm in the base box, less T): the upper face is carried by a component on another's H fold.
+  CHECK(std::any_of(o.design.components.begin(), o.design.components.end(),
+                    [](const Component& c) { return c.parent != 0 && c.fold == FoldKind::horizontal; }));
+  // A tighter cap is kept too.
+  const Outcome t = auto_and_render("step.stl", "--up z --behind 0.1 --ratio 0.3");
+  CHECK(double(t.report["table1"]["ratio"]) <= 0.3);
+}
+
+TEST_CASE("auto: a step on its side: the orientation chosen covers at least as much, the same design every run") {
+  // The step turned (a rotation) so its up is the mesh's +x.
+  Mesh m = step_mesh();
+  for (auto& v : m.vertices) v = Vec3(v.z, v.x, v.y);
+  write_stl_binary("side.stl", m);
+  const Outcome given = auto_and_render("side.stl", "--behind 0.1 --up z");
+  const Outcome o = auto_and_render("side.stl", "--behind 0.1");
+  INFO(o.log);
+  CHECK(o.log.find("orientation: ") != std::string::npos);
+  CHECK(o.log.find("repaired") == std::string::npos);
+  const double front = o.report["coverage"]["surface"]["front"], ratio = o.report["table1"]["ratio"];
+  CHECK(front >= double(given.report["coverage"]["surface"]["front"]) - 0.01);
+  CHECK(front >= 0.9);
+  CHECK(ratio <= 0.35);
+  const std::string first = read_text_file("auto.popup.json");
+  REQUIRE(run(std::string(POPUP90_BIN) + " auto side.stl -o auto.popup.json --force -q --behind 0.1").rc == 0);
+  CHECK(read_text_file("auto.popup.json") == first);
+}
+
+TEST_CASE("auto: refusals name the file and write nothing") {
+  const std::string bin = POPUP90_BIN;
+  write_stl_binary("box2.stl", prism_x({{0, 0}, {-25, 0}, {-25, 30}, {0, 30}}, 0, 40));
+  write_file_atomic("kept.popup.json", "{}");
+  Cmd c = run(bin + " auto box2.stl -o kept.popup.json");
+  CHECK(c.rc == 2);
+  CHECK(c.out.find("kept.popup.json: exists") != std::string::npos);
+  CHECK(read_text_file("kept.popup.json") == "{}");
+  c = run(bin + " auto missing.stl -o new.popup.json");
+  CHECK(c.rc == 2);
+  CHECK(c.out.find("missing.stl") != std::string::npos);
+  CHECK(!std::filesystem::exists("new.popup.json"));
+}
+
+}  // namespace popup90::test
