@@ -90,8 +90,10 @@ class Grid {
 
 }  // namespace
 
-std::vector<SurfaceSample> surface_samples(const Mesh& target, const Box3& base, size_t samples, uint64_t seed) {
+std::vector<SurfaceSample> surface_samples(const Mesh& target, const Box3& base, size_t samples, uint64_t seed,
+                                           size_t* drawn) {
   std::vector<SurfaceSample> out;
+  if (drawn) *drawn = 0;
   std::vector<double> area(target.triangles.size());
   double total = 0;
   for (size_t i = 0; i < area.size(); ++i) {
@@ -100,6 +102,7 @@ std::vector<SurfaceSample> surface_samples(const Mesh& target, const Box3& base,
     area[i] = total;
   }
   if (total <= 0) return out;
+  if (drawn) *drawn = samples;
   // Rays toward -y meet the triangles binned by their x-z extent; cells of about 1/100 of it.
   const double span = std::max(base.max.x - base.min.x, base.max.z - base.min.z);
   Grid rays(std::max(span / 100, 0.25), true);
@@ -147,15 +150,8 @@ SurfaceCoverage surface_coverage(const Mesh& target, const std::vector<const Mes
     for (const auto& t : m->triangles) tris.push_back(corners(*m, t));
   Grid close(std::max(2 * within, 0.5), false);
   for (size_t i = 0; i < tris.size(); ++i) close.add(tris[i], uint32_t(i));
-  bool any_area = false;
-  for (const auto& t : target.triangles) {
-    const Tri c = corners(target, t);
-    any_area |= glm::length(glm::cross(c[1] - c[0], c[2] - c[0])) > 0;
-  }
-  if (!any_area || samples == 0) return r;
-  r.samples = samples;
   std::vector<uint32_t> cand;
-  for (const SurfaceSample& s : surface_samples(target, base, samples, seed)) {
+  for (const SurfaceSample& s : surface_samples(target, base, samples, seed, &r.samples)) {
     ++r.in_base;
     bool covered = false;
     close.near(s.p - Vec3(within), s.p + Vec3(within), cand);

@@ -379,6 +379,12 @@ size_t voxels_in(const std::vector<std::pair<double, double>>& iv, double z0, do
 }
 }  // namespace
 
+Box3 vertex_bounds(const Mesh& m) {
+  Box3 b{Vec3(1e300), Vec3(-1e300)};
+  for (const auto& v : m.vertices) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
+  return b;
+}
+
 VoxelGrid voxelize(const Mesh& m, const Vec3& origin, double h, size_t nx, size_t ny, size_t nz) {
   VoxelGrid g{origin, h, nx, ny, nz, std::vector<uint8_t>(nx * ny * nz, 0)};
   const ColumnIndex index(m, origin.x, origin.y, h, nx, ny);

@@ -34,12 +34,10 @@ struct Model {
   std::vector<int> top;    // [i * nk + k]: the top full cell of the column (-1: none)
   double weight = 0;       // front-visible samples in the base
 
-  bool at(int i, int j, int k) const {
-    return i >= 0 && j >= 0 && k >= 0 && i < nx && j < nj && k < nk && full[(size_t(i) * nj + j) * nk + k];
-  }
-  bool inside(int i, int j, int k, uint8_t bit) const {
-    return i >= 0 && j >= 0 && k >= 0 && i < nx && j < nj && k < nk && (deep[(size_t(i) * nj + j) * nk + k] & bit);
-  }
+  bool in_grid(int i, int j, int k) const { return i >= 0 && j >= 0 && k >= 0 && i < nx && j < nj && k < nk; }
+  size_t cell(int i, int j, int k) const { return (size_t(i) * nj + j) * nk + k; }
+  bool at(int i, int j, int k) const { return in_grid(i, j, k) && full[cell(i, j, k)]; }
+  bool inside(int i, int j, int k, uint8_t bit) const { return in_grid(i, j, k) && (deep[cell(i, j, k)] & bit); }
   // The V relief weight of column i at depth k over rows [j0, j1).
   float v_gain(int i, int k, int j0, int j1) const {
     const float* p = &pv[(size_t(i) * nk + k) * (nj + 1)];
@@ -68,7 +66,7 @@ Model build_model(const Design& d, const Mesh& target, const Options& o) {
   for (int i = 0; i < m.nx; ++i)
     for (int j = 0; j < m.nj; ++j)
       for (int k = 0; k < m.nk; ++k) {
-        const size_t q = (size_t(i) * m.nj + j) * m.nk + k;
+        const size_t q = m.cell(i, j, k);
         m.full[q] = ext(i, j, k);
         const bool core = ext(i, j, k) && ext(i - 1, j, k) && ext(i + 1, j, k) && ext(i, j - 1, k) && ext(i, j, k - 1);
         const bool above = ext(i, j + 1, k), front = ext(i, j, k + 1);
@@ -81,46 +79,42 @@ Model build_model(const Design& d, const Mesh& target, const Options& o) {
     if (!s.front) continue;
     const int i = std::clamp(int(s.p.x / h), 0, m.nx - 1), j = std::clamp(int(s.p.z / h), 0, m.nj - 1);
     const int k = std::clamp(int(-s.p.y / h), 0, m.nk - 1);
-    w[(size_t(i) * m.nj + j) * m.nk + k] += 1;
+    w[m.cell(i, j, k)] += 1;
     m.weight += 1;
   }
-  auto wt = [&](int i, int j, int k) { return w[(size_t(i) * m.nj + j) * m.nk + k]; };
   // A run from the plane: its full cells and the cell past its end (where the surface is).
+  // runs(n, full, weight, first): run[u] for u from n - 1 down to 0, and the first full u met.
+  std::vector<float> run(std::max(m.nj, m.nk) + 1);
+  auto runs = [&](int n, auto full, auto weight, int& first) {
+    float acc = 0;
+    for (int u = n - 1; u >= 0; --u) {
+      if (!full(u)) {
+        run[u] = 0, acc = weight(u);
+        continue;
+      }
+      if (first < 0) first = u;
+      acc += weight(u);
+      run[u] = acc;
+    }
+  };
   m.pv.assign(size_t(m.nx) * m.nk * (m.nj + 1), 0);
   m.ph.assign(size_t(m.nx) * m.nj * (m.nk + 1), 0);
-
   m.front.assign(size_t(m.nx) * m.nj, -1);
   m.top.assign(size_t(m.nx) * m.nk, -1);
-  std::vector<float> run(std::max(m.nj, m.nk) + 1);
   for (int i = 0; i < m.nx; ++i) {
-    for (int j = 0; j < m.nj; ++j) {
-      // run[k]: weight from depth k forward while full (0 where k is empty).
-      float acc = 0;
-      for (int k = m.nk - 1; k >= 0; --k) {
-        if (!m.at(i, j, k)) {
-          run[k] = 0, acc = wt(i, j, k);
-          continue;
-        }
-        if (m.front[size_t(i) * m.nj + j] < 0) m.front[size_t(i) * m.nj + j] = k;
-        acc += wt(i, j, k);
-        run[k] = acc;
-      }
+    for (int j = 0; j < m.nj; ++j) {  // V: from depth k forward
+      runs(
+          m.nk, [&](int k) { return m.at(i, j, k); }, [&](int k) { return w[m.cell(i, j, k)]; },
+          m.front[size_t(i) * m.nj + j]);
       for (int k = 0; k < m.nk; ++k) {
         const size_t q = (size_t(i) * m.nk + k) * (m.nj + 1) + j;
         m.pv[q + 1] = m.pv[q] + run[k];
       }
     }
-    for (int k = 0; k < m.nk; ++k) {
-      float acc = 0;
-      for (int j = m.nj - 1; j >= 0; --j) {
-        if (!m.at(i, j, k)) {
-          run[j] = 0, acc = wt(i, j, k);
-          continue;
-        }
-        if (m.top[size_t(i) * m.nk + k] < 0) m.top[size_t(i) * m.nk + k] = j;
-        acc += wt(i, j, k);
-        run[j] = acc;
-      }
+    for (int k = 0; k < m.nk; ++k) {  // H: from height j up
+      runs(
+          m.nj, [&](int j) { return m.at(i, j, k); }, [&](int j) { return w[m.cell(i, j, k)]; },
+          m.top[size_t(i) * m.nk + k]);
       for (int j = 0; j < m.nj; ++j) {
         const size_t q = (size_t(i) * m.nj + j) * (m.nk + 1) + k;
         m.ph[q + 1] = m.ph[q] + run[j];
@@ -152,6 +146,7 @@ struct Limits {
   int amin, bmin;  // cells: a patch at least T (and a margin) long
   int wmin, gap, margin;
   int contact;  // cells a hinge must meet the target along
+  int slab;     // cells a slab (T) is thick
   int deepest;  // cells: the deepest relief the height cap allows
 };
 
@@ -198,16 +193,16 @@ class SocketSearch {
     mf_.resize(size_t(n_) * nJ_), mt_.resize(size_t(n_) * nK_);
     for (int c = 0; c < n_; ++c) {
       const int i = sk.i0 + c;
+      int f = -1, j = sk.jf;  // js_ and ks_ ascend: running maxima
       for (int a = 0; a < nJ_; ++a) {
         wall_[size_t(c) * nJ_ + a] = m.inside(i, js_[a] - 1, sk.kw, 1);
-        int f = -1;
-        for (int j = sk.jf; j < js_[a]; ++j) f = std::max(f, m.front[size_t(i) * m.nj + j]);
+        for (; j < js_[a]; ++j) f = std::max(f, m.front[size_t(i) * m.nj + j]);
         mf_[size_t(c) * nJ_ + a] = f;
       }
+      int t = -1, k = sk.kw;
       for (int b = 0; b < nK_; ++b) {
         foot_[size_t(c) * nK_ + b] = m.inside(i, sk.jf, ks_[b] - 1, 2);
-        int t = -1;
-        for (int k = sk.kw; k < ks_[b]; ++k) t = std::max(t, m.top[size_t(i) * m.nk + k]);
+        for (; k < ks_[b]; ++k) t = std::max(t, m.top[size_t(i) * m.nk + k]);
         mt_[size_t(c) * nK_ + b] = sk.front ? -1 : t;
       }
       for (int a = 0; a < nJ_; ++a)
@@ -238,7 +233,7 @@ class SocketSearch {
     seg_.assign(size_t(n_ + 1) * (n_ + 1), Seg{});
     for (int s = 0; s + L_.wmin <= n_; ++s)
       scan(s, n_, nullptr, [&](int e, const Cand& c) { at(s, e) = {c.value, c.jH, c.kV, c.relief, false, nullptr}; });
-    for (int round = 0;; ++round) {
+    for (;;) {
       bool feasible = true;
       const std::vector<Pick> picks = dp(lambda, &feasible);
       if (!feasible) {
@@ -270,6 +265,7 @@ class SocketSearch {
   struct Cand {
     double value;
     int jH, kV, relief;
+    int b;  // kV's index in ks_
   };
   Seg& at(int s, int e) { return seg_[size_t(s) * (n_ + 1) + e]; }
 
@@ -299,7 +295,7 @@ class SocketSearch {
       for (size_t q = 0; q < nc; ++q) acc[q] += g[q], convex[q] += cv[q];
       if (e - s < L_.wmin) continue;
       const double loss = loss_of(sk_.i0 + s - L_.gap / 2, sk_.i0 + e + L_.gap / 2);
-      Cand top{-1e300, 0, 0, 0};
+      Cand top{-1e300, 0, 0, 0, 0};
       for (int a = 0; a < nJ_; ++a) {
         if (wall[a] < L_.contact) continue;
         const int jH = js_[a];
@@ -311,7 +307,7 @@ class SocketSearch {
           if (dv > L_.deepest || (dh > L_.deepest && !nests())) continue;
           // Components on its H fold stay clear of its ends: there its H relief must keep the cap.
           if (dh > L_.deepest && (end_over(s, b, jH) || end_over(e - 1, b, jH))) continue;
-          const Cand cd{acc[q] - loss, jH, kV, std::max(dv, std::min(dh, L_.deepest))};
+          const Cand cd{acc[q] - loss, jH, kV, std::max(dv, std::min(dh, L_.deepest)), b};
           if (all && e == e_end) all->push_back(cd);
           if (cd.value > top.value) top = cd;
         }
@@ -353,7 +349,7 @@ class SocketSearch {
   }
 
   bool trims_whole(int s, int e, int jH, int kV) const {
-    const int t = std::max(1, int(std::ceil(m_.h > 0 ? 2.0 / m_.h : 1)));  // the slab's layers (T ~ 2 mm)
+    const int t = L_.slab;  // the slab's layers
     const int i0 = sk_.i0 + s, i1 = sk_.i0 + e;
     auto v_full = [&](int i, int j) {
       for (int k = std::max(sk_.kw, kV - t); k < kV; ++k)
@@ -385,7 +381,7 @@ class SocketSearch {
     const Cand* untrimmed = nullptr;  // the best within the cap whose patch would keep its rectangle
     for (size_t k = 0; k < at_e.size() && tried < 48; ++k) {
       const Cand& cd = at_e[k];
-      const int b = int(std::find(ks_.begin(), ks_.end(), cd.kV) - ks_.begin());
+      const int b = cd.b;
       std::vector<uint8_t> over(size_t(e - s), 0);
       bool any = false;
       int relief = cd.relief;
@@ -435,8 +431,7 @@ class SocketSearch {
     // report) still carries its relief; it counts for half.
     if (out.value <= -1e299 && untrimmed) {
       int relief = untrimmed->relief;
-      const int b = int(std::find(ks_.begin(), ks_.end(), untrimmed->kV) - ks_.begin());
-      for (int c = s; c < e; ++c) relief = std::max(relief, mt_[size_t(c) * nK_ + b] + 1 - untrimmed->jH);
+      for (int c = s; c < e; ++c) relief = std::max(relief, mt_[size_t(c) * nK_ + untrimmed->b] + 1 - untrimmed->jH);
       out = {untrimmed->value / 2, untrimmed->jH, untrimmed->kV, relief, true, nullptr};
     }
     return out;
@@ -516,6 +511,7 @@ Proposal search(const Model& m, const Design& d, const Options& o, double lambda
   L.gap = int(std::ceil((2 * p.g + p.nozzle + 0.2) / h));
   L.margin = int(std::ceil((p.g + p.nozzle + 0.2) / h));
   L.contact = int(std::ceil((p.nozzle + 1.0) / h));
+  L.slab = std::max(1, int(std::ceil(p.T / h)));
   L.deepest = int(std::floor((o.ratio_cap * target_height - p.T - 0.5) / h)) - 1;
   Proposal out;
   out.voxel = h, out.target_height = target_height, out.front_samples = size_t(m.weight);
@@ -586,9 +582,7 @@ Proposal search(const Model& m, const Design& d, const Options& o, double lambda
 
 Proposal propose(const Design& d, const Mesh& target, const Options& o) {
   const Model m = build_model(d, target, o);
-  Box3 b{Vec3(1e300), Vec3(-1e300)};
-  for (const auto& v : target.vertices) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
-  const double th = std::clamp(b.max.z, 0.0, d.base.height) - std::clamp(b.min.z, 0.0, d.base.height);
+  const double th = height_in_base(vertex_bounds(target), d.base);
   // Fewer components at equal coverage: each must add more than lambda; raised until the
   // tree has at most max_components.
   double lambda = 0.002 * m.weight;

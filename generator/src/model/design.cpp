@@ -10,6 +10,10 @@
 
 namespace popup90 {
 
+double height_in_base(const Box3& t, const Base& b) {
+  return std::clamp(t.max.z, 0.0, b.height) - std::clamp(t.min.z, 0.0, b.height);
+}
+
 bool valid_up_axis(const std::string& up) { return std::find(kUpAxes.begin(), kUpAxes.end(), up) != kUpAxes.end(); }
 
 const char* to_string(FoldKind k) {

@@ -14,12 +14,6 @@ namespace popup90 {
 
 namespace {
 
-Box3 bbox_of(const Mesh& m) {
-  Box3 b{Vec3(1e300), Vec3(-1e300)};
-  for (const auto& v : m.vertices) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
-  return b;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -92,7 +86,7 @@ std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d,
   Design raw = d;
   raw.target->up = "z", raw.target->rotate = {0, 0, 0}, raw.target->translate = {0, 0, 0};
   const Mesh m0 = read_target(raw);
-  const Box3 b0 = bbox_of(m0);
+  const Box3 b0 = vertex_bounds(m0);
   const Vec3 centre = (b0.min + b0.max) * 0.5;
   layout::Options coarse = o;
   coarse.samples = std::min<size_t>(o.samples, 10000);
@@ -103,14 +97,13 @@ std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d,
   struct Way {
     Design d;
     Mesh placed;
-    double front = 0;
   };
   auto place = [&](const Orientation& q) {
-    Way w{d, m0, 0};
+    Way w{d, m0};
     w.d.target->up = q.up, w.d.target->rotate = q.rotate;
     const glm::dmat3 turn = target_rotation(*w.d.target);
     for (auto& v : w.placed.vertices) v = up_to_z(q.up, turn * (v - centre) + centre);
-    fit_base_to_target(w.d, bbox_of(w.placed), a.margin, a.behind);
+    fit_base_to_target(w.d, vertex_bounds(w.placed), a.margin, a.behind);
     const Vec3 shift(w.d.target->translate[0], w.d.target->translate[1], w.d.target->translate[2]);
     for (auto& v : w.placed.vertices) v += shift;
     return w;
@@ -172,8 +165,7 @@ AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
   std::vector<layout::Planned> tree = r.proposal.components;
   const double cap = o.ratio_cap;
   const Box3 base{{0, -d.base.depth, 0}, {d.base.width, 0, d.base.height}};
-  r.target_height = std::clamp(empty.target_info.bbox.max.z, 0.0, d.base.height) -
-                    std::clamp(empty.target_info.bbox.min.z, 0.0, d.base.height);
+  r.target_height = height_in_base(empty.target_info.bbox, d.base);
   for (;;) {
     d.components = components_of(tree);
     const Kinematics k(d);
@@ -275,12 +267,15 @@ AutoResult auto_design(Design d, const layout::Options& o, const AutoPlacement* 
     AutoResult r = lay_out(ranked[k].second, o, pr);
     r.orientation = ranked[k].first.str();
     r.search_seconds += ranking;
-    if (k > 0) r.dropped.insert(r.dropped.begin(), "orientation " + first.orientation + ": every component");
-    if (!r.design.components.empty() || k + 1 == std::min<size_t>(3, ranked.size())) {
-      pr.finish();
-      return k == 0 || !r.design.components.empty() ? r : first;
+    if (k == 0) {
+      first = r;
+    } else {
+      r.dropped.insert(r.dropped.begin(), "orientation " + first.orientation + ": every component");
     }
-    if (k == 0) first = r;
+    if (!r.design.components.empty()) {
+      pr.finish();
+      return r;
+    }
   }
   pr.finish();
   return first;

@@ -268,13 +268,13 @@ bool same_box(const Box3& a, const Box3& b) {
   return glm::length(a.min - b.min) < tol && glm::length(a.max - b.max) < tol;
 }
 
-// Every patch body the native engine made, posed rigidly at θ.
-
 // The extent of the pop-up at θ.
 Box3 posed_extent(const Prepared& p, double theta) {
   Box3 b{Vec3(1e300), Vec3(-1e300)};
-  for (const auto& m : posed_bodies(p, theta))
-    for (const auto& v : m.vertices) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
+  for (const auto& m : posed_bodies(p, theta)) {
+    const Box3 e = vertex_bounds(m);
+    b.min = glm::min(b.min, e.min), b.max = glm::max(b.max, e.max);
+  }
   return b;
 }
 

@@ -87,8 +87,7 @@ FabricationReport make_report(const ReportInputs& in, const Mesh& print, const s
     r.target_repair = in.target_info->repair;
     r.target_repair_distance = in.target_info->repair_distance;
     const Box3 base{{0, -d.base.depth, 0}, {d.base.width, 0, d.base.height}};
-    r.target_height = std::clamp(in.target_info->bbox.max.z, 0.0, d.base.height) -
-                      std::clamp(in.target_info->bbox.min.z, 0.0, d.base.height);
+    r.target_height = height_in_base(in.target_info->bbox, d.base);
     std::vector<const Mesh*> parts;
     for (const auto& m : in.bodies90) parts.push_back(&m);
     const OverlapVolumes ov = overlap_volumes(parts, *in.target, base, 1.0);

@@ -21,14 +21,15 @@ struct SurfaceCoverage {
 };
 
 // Points drawn on `target` uniformly by area (fixed `seed`), those inside `base` kept, each
-// with whether it is front-visible (as SurfaceCoverage counts them).
+// with whether it is front-visible (as SurfaceCoverage counts them). `drawn` (if given): how many
+// were drawn (`samples`, or 0 for a target without area).
 struct SurfaceSample {
   Vec3 p;
   bool front = false;
   uint32_t triangle = 0;
 };
 std::vector<SurfaceSample> surface_samples(const Mesh& target, const Box3& base, size_t samples = 50000,
-                                           uint64_t seed = 1);
+                                           uint64_t seed = 1, size_t* drawn = nullptr);
 
 // `samples` points on `target` (fixed `seed`: the same figure every run), those inside `base`
 // kept; covered when the surface of one of the `popup` meshes passes within `within` mm.

@@ -59,6 +59,9 @@ struct VoxelCompare {
 };
 VoxelCompare voxel_compare(const Mesh& a, const Mesh& b, double h);
 
+// The bounding box of the mesh's vertices (no other analysis; empty mesh: min > max).
+Box3 vertex_bounds(const Mesh& m);
+
 // Occupancy of a closed mesh on an h-grid of nx × ny × nz cells from `origin` (a cell is full
 // when its centre is inside, by the vertical ray through it, as voxel_compare counts).
 struct VoxelGrid {

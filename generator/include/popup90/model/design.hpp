@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "popup90/geom/vec.hpp"
+
 namespace popup90 {
 
 // Which concave fold of its parent a component straddles.
@@ -20,6 +22,9 @@ struct Base {
   double height = 0;  // H, wall height
   double depth = 0;   // D, floor depth
 };
+// The height of what of a target (its placed bounding box) stands within the base box: Table 1's
+// target height, the height the print-height ratio divides by.
+double height_in_base(const Box3& target, const Base& b);
 
 struct Target {
   std::string file;  // as written in the design (relative to the design file)
