@@ -61,27 +61,31 @@ def main():
         d = json.load(open(design))
         orient = next((l.split("orientation: ")[1].split(" (")[0] for l in p.stderr.splitlines()
                        if l.startswith("orientation: ")), "")
+        bound = next((float(l.split("cover more than ")[1].split(" %")[0]) / 100 for l in p.stderr.splitlines()
+                      if "cover more than " in l), float("nan"))
         rows.append((name, path, dict(front=rep["coverage"]["surface"]["front"] if rep else float("nan"),
                                       all=rep["coverage"]["surface"]["all"] if rep else float("nan"),
                                       ratio=rep["table1"]["ratio"] if rep else float("nan"),
                                       components=len(d["components"]), seconds=seconds,
                                       verify="clean" if v.returncode == 0 else "NOT clean",
                                       render="one closed manifold piece" if r.returncode == 0 else "failed",
-                                      orientation=orient), ""))
+                                      orientation=orient, bound=bound), ""))
         print(name, rows[-1][2], file=sys.stderr)
     fronts = [x[2]["front"] for x in rows if x[2]]
     lines = ["# popup90 auto: automatic layout over real meshes (issue 16)", "",
              f"Machine: {os.cpu_count()} cores; {platform.platform()}. Command: `python3 bench/auto.py --ratio {a.ratio}`",
              "(each mesh `popup90 auto MESH --size 90`, orientation chosen by auto; seconds: the whole command, reading",
              "and repairing the mesh included; then `popup90 verify` and a native render, whose report gives the figures).",
-             "", "| mesh | triangles | orientation chosen | components | front coverage | all surface | ratio | seconds | verify |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "The bound is the per-slab optimal staircase at the ratio cap (autolayout-notes 4.9,",
+             "generator/src/layout/staircase_bound.cpp): no tree whose reliefs keep the cap covers more of the front.",
+             "", "| mesh | triangles | orientation chosen | components | front coverage | bound | all surface | ratio | seconds | verify |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for name, path, x, err in rows:
         if not x:
-            lines.append(f"| {name} | {triangles(path)} | - | - | - | - | - | - | auto failed: {err} |")
+            lines.append(f"| {name} | {triangles(path)} | - | - | - | - | - | - | - | auto failed: {err} |")
             continue
         lines.append(f"| {name} | {triangles(path)} | {x['orientation']} | {x['components']} | {x['front']:.3f} | "
-                     f"{x['all']:.3f} | {x['ratio']:.3f} | {x['seconds']:.1f} | {x['verify']}, {x['render']} |")
+                     f"{x['bound']:.3f} | {x['all']:.3f} | {x['ratio']:.3f} | {x['seconds']:.1f} | {x['verify']}, {x['render']} |")
     if fronts:
         lines += ["", f"Median front coverage {statistics.median(fronts):.3f}, minimum {min(fronts):.3f} over {len(fronts)} "
                   f"meshes; every ratio <= {a.ratio}: {all(x[2]['ratio'] <= a.ratio + 1e-9 for x in rows if x[2])}."]

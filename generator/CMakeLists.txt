@@ -48,7 +48,7 @@ popup90_layer(model
           src/model/target_mesh.cpp
   PUBLIC popup90_geom PRIVATE CGAL::CGAL)
 popup90_layer(csg SOURCES src/csg/csg.cpp src/csg/node_key.cpp PUBLIC popup90_model)
-popup90_layer(layout SOURCES src/layout/auto_layout.cpp PUBLIC popup90_model)
+popup90_layer(layout SOURCES src/layout/auto_layout.cpp src/layout/voxel_model.cpp src/layout/staircase_bound.cpp PUBLIC popup90_model)
 popup90_layer(native SOURCES src/native/native_engine.cpp PUBLIC popup90_csg PRIVATE CGAL::CGAL PkgConfig::polyclipping)
 popup90_layer(scad
   SOURCES src/scad/calibration_scad.cpp src/scad/openscad_runner.cpp src/scad/previews.cpp src/scad/scad_emitter.cpp

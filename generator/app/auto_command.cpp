@@ -1,6 +1,8 @@
 // popup90 auto: a complete design for a mesh (base, components, print parameters), laid out by
 // the voxel search and confirmed by the pipeline (pipeline/auto_design.hpp).
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "commands.hpp"
@@ -20,15 +22,61 @@ struct AutoArgs {
   std::string out, name, profile;
   TargetPlacement t;
   layout::Options o;
+  std::vector<int> keep;
   bool force = false, quiet = false;
-  bool choose = false;  // neither --up nor --rotate: auto chooses the orientation
+  bool choose = false;     // neither --up nor --rotate: auto chooses the orientation
+  bool placement = false;  // a placement option was given
 };
 
+bool is_design_file(const std::string& path) {
+  return path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+}
+
+// An existing design laid out again around the components kept (and their ancestors): its
+// base, target placement and print parameters stay.
+Design relayout_input(const AutoArgs& a, const std::string& out, layout::Around& around) {
+  if (a.placement)
+    throw Error(a.t.target +
+                ": a design keeps its target's placement; --up, --rotate, --size, --scale, --margin, "
+                "--behind and --no-repair are for a mesh");
+  Design d = load_design(a.t.target);
+  if (!d.target) throw Error(a.t.target + ": automatic layout needs a design with a target mesh");
+  std::vector<int> keep;
+  for (const int id : a.keep) {
+    if (!d.find(id)) throw Error(a.t.target + ": --keep " + std::to_string(id) + ": no such component");
+    for (const Component* c = d.find(id); c; c = c->parent ? d.find(c->parent) : nullptr)
+      if (std::find(keep.begin(), keep.end(), c->id) == keep.end()) {
+        if (c->id != id) std::fprintf(stderr, "keeping %d too: %d stands on it\n", c->id, id);
+        keep.push_back(c->id);
+      }
+  }
+  if (out == a.t.target && a.keep.empty() && !a.force && !d.components.empty())
+    throw Error(a.t.target + ": would replace its " + std::to_string(d.components.size()) +
+                " components; name the ones to keep with --keep IDS, write elsewhere with -o, or --force");
+  for (const Component& c : d.components)  // parents first, as loaded
+    if (std::find(keep.begin(), keep.end(), c.id) != keep.end()) around.kept.push_back(c);
+  // The target stays where it is: its path relative to the new design's folder.
+  namespace fs = std::filesystem;
+  const fs::path file = fs::absolute(a.t.target).parent_path() / d.target->file;
+  std::error_code ec;
+  const fs::path rel = fs::relative(file, fs::absolute(out).parent_path(), ec);
+  if (!fs::path(d.target->file).is_absolute()) d.target->file = ec || rel.empty() ? file.string() : rel.string();
+  d.source_path = out;
+  if (!a.name.empty()) d.name = a.name;
+  return d;
+}
+
 int run_auto(const AutoArgs& a) {
-  const FolderLock lock(a.out);
-  refuse_overwriting_input(a.out, a.t.target, "the target mesh");
-  if (file_exists(a.out) && !a.force) throw Error(a.out + ": exists; not overwriting it (use --force)");
-  Design d = design_for_target(a.out, a.name, a.t);
+  const bool relayout = is_design_file(a.t.target);
+  if (!relayout && a.out.empty()) throw Error("auto: give -o D.popup.json for the new design");
+  if (!relayout && !a.keep.empty()) throw Error("auto: --keep needs a design (D.popup.json) to keep components of");
+  const std::string out = a.out.empty() ? a.t.target : a.out;
+  const FolderLock lock(out);
+  if (!relayout) refuse_overwriting_input(out, a.t.target, "the target mesh");
+  if (file_exists(out) && !a.force && out != a.t.target)
+    throw Error(out + ": exists; not overwriting it (use --force)");
+  layout::Around around;
+  Design d = relayout ? relayout_input(a, out, around) : design_for_target(out, a.name, a.t);
   if (!a.profile.empty()) {
     std::map<std::string, double> values;
     apply_named_profile(a.profile, values);
@@ -36,22 +84,28 @@ int run_auto(const AutoArgs& a) {
   }
   TerminalProgress progress(a.quiet);
   const AutoPlacement placement{a.t.margin, a.t.behind};
-  const AutoResult r = auto_design(d, a.o, a.choose ? &placement : nullptr, &progress);
+  const AutoResult r = auto_design(d, a.o, a.choose && !relayout ? &placement : nullptr, &progress, around);
   if (!r.orientation.empty()) std::fprintf(stderr, "orientation: %s (the best of 24)\n", r.orientation.c_str());
   const std::string text = design_to_json(r.design);
-  parse_design(text, a.out);  // what is written must read back
-  write_file_atomic(a.out, text);
+  parse_design(text, out);  // what is written must read back
+  write_file_atomic(out, text);
   const auto pct = [](double v) { return fmt_short(100 * v) + " %"; };
+  if (relayout)
+    std::fprintf(stderr, "kept %d component%s as they were, added %d\n", r.kept, r.kept == 1 ? "" : "s", r.added);
   std::fprintf(stderr, "%s: %zu components; front surface coverage %s, print %s mm tall (ratio %s, cap %s)\n",
-               a.out.c_str(), r.design.components.size(), pct(r.surface.front_ratio()).c_str(),
+               out.c_str(), r.design.components.size(), pct(r.surface.front_ratio()).c_str(),
                fmt_short(r.print_height).c_str(), fmt_short(r.ratio()).c_str(), fmt_short(a.o.ratio_cap).c_str());
+  if (r.proposal.bound >= 0)
+    std::fprintf(stderr, "  no tree can cover more than %s of the front at this cap (the per-slab staircase bound)\n",
+                 pct(r.proposal.bound).c_str());
   std::fprintf(
-      stderr, "  search %.2f s (voxel %s mm, predicted front coverage %s), confirmation %.2f s (%d pipeline run%s)%s\n",
-      r.search_seconds, fmt_short(r.proposal.voxel).c_str(), pct(r.proposal.front).c_str(), r.confirm_seconds,
-      r.confirmations, r.confirmations == 1 ? "" : "s",
+      stderr,
+      "  search %.2f s (voxel %s mm, predicted front coverage %s%s), confirmation %.2f s (%d pipeline run%s)%s\n",
+      r.search_seconds, fmt_short(r.proposal.voxel).c_str(), pct(r.proposal.front).c_str(),
+      r.kept ? " by the new components" : "", r.confirm_seconds, r.confirmations, r.confirmations == 1 ? "" : "s",
       r.fallbacks ? (", " + std::to_string(r.fallbacks) + " patches kept their rectangle").c_str() : "");
   for (const auto& x : r.dropped) std::fprintf(stderr, "  dropped %s\n", terminal_text(x).c_str());
-  std::fprintf(stderr, "next: popup90 render %s -o out/%s.stl\n", a.out.c_str(), r.design.name.c_str());
+  std::fprintf(stderr, "next: popup90 render %s -o out/%s.stl\n", out.c_str(), r.design.name.c_str());
   return 0;
 }
 
@@ -61,8 +115,16 @@ void add_auto_command(CLI::App& app, Command& chosen) {
   const auto a = std::make_shared<AutoArgs>();
   auto* sub = app.add_subcommand(
       "auto", "lay out a pop-up for a mesh automatically: base, components and print parameters, checked and verified");
-  sub->add_option("mesh", a->t.target, "target mesh (STL, OFF, OBJ, PLY, 3MF)")->required();
-  sub->add_option("-o,--output", a->out, "the new *.popup.json")->required();
+  sub->add_option("mesh", a->t.target,
+                  "target mesh (STL, OFF, OBJ, PLY, 3MF), or a *.popup.json design to lay out again (its placement "
+                  "and print parameters kept)")
+      ->required();
+  sub->add_option("-o,--output", a->out, "the new *.popup.json (default for a design: the design itself)");
+  sub->add_option("--keep", a->keep,
+                  "IDS: with a design, keep these components (and what they stand on) as they are, and lay out "
+                  "the rest around them")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
   add_placement_options(sub, a->t);
   sub->add_option("--components", a->o.max_components, "at most this many components (default 12)")
       ->check(CLI::Range(1, 200));
@@ -78,6 +140,8 @@ void add_auto_command(CLI::App& app, Command& chosen) {
   sub->add_flag("-q,--quiet", a->quiet, "no progress on the terminal");
   on_run(sub, chosen, [a, sub] {
     a->choose = sub->count("--up") == 0 && sub->count("--rotate") == 0;
+    for (const char* o : {"--up", "--rotate", "--size", "--scale", "--margin", "--behind", "--no-repair"})
+      a->placement = a->placement || sub->count(o) > 0;
     return run_auto(*a);
   });
 }

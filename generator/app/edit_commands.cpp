@@ -16,6 +16,8 @@
 #include "popup90/model/design_json.hpp"
 #include "popup90/model/prototype_layout.hpp"
 #include "popup90/model/target_mesh.hpp"
+#include "popup90/pipeline/auto_design.hpp"
+#include "terminal.hpp"
 
 namespace fs = std::filesystem;
 
@@ -35,6 +37,8 @@ struct EditArgs {
   // add
   std::string on;
   std::optional<double> at, width, height, depth;
+  bool automatic = false;  // add --auto
+  int most = 3;            // add --auto: at most this many new components
   // resize / move / delete
   int id = 0;
   std::optional<double> dx, x;
@@ -148,7 +152,40 @@ int init(const InitArgs& a) {
   return rc;
 }
 
+// add --auto: the free part of one fold filled by the layout search (a component, or a few with
+// what stands on them), confirmed by the pipeline like `popup90 auto`; the rest kept as it is.
+int add_auto(const EditArgs& a) {
+  if (a.at || a.width || a.height || a.depth)
+    throw Error("add --auto chooses the place and the sizes itself: drop --at, --width, --height and --depth");
+  const FolderLock lock(a.design);
+  const Design d = load_design(a.design);
+  if (!d.target) throw Error(a.design + ": add --auto needs a design with a target mesh");
+  const FoldRef f = parse_fold_ref(d, a.on);
+  layout::Around around;
+  around.kept = d.components;
+  around.fold = f;
+  layout::Options o;
+  o.max_components = a.most;
+  TerminalProgress progress(false);
+  const AutoResult r = auto_design(d, o, nullptr, &progress, around);
+  if (r.added == 0) {
+    std::string why;
+    for (const auto& x : r.dropped) why += "; dropped " + x;
+    throw Error(a.design + ": add --auto: nothing found on " + to_string(f) + " that keeps every check" +
+                (why.empty() ? " (the voxel model found no free part worth a component)" : why));
+  }
+  std::string what = "added";
+  for (const int id : r.added_ids) what += " component " + std::to_string(id) + " (" + sizes(r.design, id) + "),";
+  what.back() = ';';
+  what += " front surface coverage " + fmt_short(100 * r.surface.front_ratio()) + " %";
+  const int rc = commit(r.design, a.design, false, what);
+  if (rc == 0)
+    for (const int id : r.added_ids) std::printf("%d\n", id);
+  return rc;
+}
+
 int add(const EditArgs& a) {
+  if (a.automatic) return add_auto(a);
   int id = 0;
   const int rc = edit(a, [&](Design& d) {
     const FoldRef f = parse_fold_ref(d, a.on);
@@ -282,6 +319,11 @@ void add_edit_commands(CLI::App& app, Command& chosen) {
                    "centre it at this X, on a free part of the fold (default: the middle of its longest free part; "
                    "popup90 list shows them)")
       ->check(finite());
+  add_cmd->add_flag("--auto", ea->automatic,
+                    "fill the fold's free part with what the layout search finds best (a component or a few, "
+                    "with what stands on them), verified like popup90 auto; prints the new ids");
+  add_cmd->add_option("--most", ea->most, "with --auto: at most this many new components (default 3)")
+      ->check(CLI::Range(1, 50));
   sizes(add_cmd, "width u (default 0.8 of the free part)",
         "height a of its vertical patch (default 0.35 of the free wall)",
         "depth b of its horizontal patch (default 0.35 of the free floor)");

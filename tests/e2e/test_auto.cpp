@@ -110,6 +110,75 @@ TEST_CASE("auto: a step on its side: the orientation chosen covers at least as m
   CHECK(read_text_file("auto.popup.json") == first);
 }
 
+namespace {
+bool same_component(const Component& a, const Component& b) {
+  return a.id == b.id && a.parent == b.parent && a.fold == b.fold && a.x == b.x && a.width == b.width &&
+         a.height == b.height && a.depth == b.depth;
+}
+double front_of(const std::string& design) {
+  const Cmd r = run(std::string(POPUP90_BIN) + " render " + design + " --engine native -o out/k.stl --force");
+  INFO(r.out);
+  REQUIRE(r.rc == 0);
+  const MeshReport mr = analyze(read_stl("out/k.stl"));
+  CHECK(mr.closed_manifold());
+  CHECK(mr.components == 1);
+  return nlohmann::json::parse(read_text_file("out/k.report.json"))["coverage"]["surface"]["front"];
+}
+}  // namespace
+
+TEST_CASE("auto: --keep and add --auto lay out around the components the user keeps") {
+  const std::string bin = POPUP90_BIN;
+  write_stl_binary("hand.stl", step_mesh());
+  // A hand component under the lower box's top (z 19 once sunk 1 mm), 2 mm behind its front.
+  REQUIRE(run(bin + " init --target hand.stl --up z --behind 0.1 -o hand.popup.json --force").rc == 0);
+  REQUIRE(run(bin + " add hand.popup.json --on base --width 36 --height 19 --depth 25").rc == 0);
+  const Design hand = load_design("hand.popup.json");
+  const double hand_front = front_of("hand.popup.json");
+  // add --auto fills the fold named, and nothing else; what was there stays as it was.
+  Cmd a = run(bin + " add hand.popup.json --on 1.horizontal --auto");
+  INFO(a.out);
+  REQUIRE(a.rc == 0);
+  const Design added = load_design("hand.popup.json");
+  REQUIRE(added.components.size() > 1);
+  CHECK(same_component(added.components[0], hand.components[0]));
+  for (size_t i = 1; i < added.components.size(); ++i) CHECK(added.components[i].parent != 0);
+  CHECK(std::any_of(added.components.begin(), added.components.end(),
+                    [](const Component& c) { return c.parent == 1 && c.fold == FoldKind::horizontal; }));
+  CHECK(a.out.find(std::to_string(added.components[1].id)) != std::string::npos);  // the new id, for scripts
+  CHECK(run(bin + " check hand.popup.json").rc == 0);
+  CHECK(run(bin + " verify hand.popup.json").rc == 0);
+  CHECK(front_of("hand.popup.json") >= hand_front - 0.005);
+  // add --auto chooses the sizes: it refuses them.
+  const std::string before = read_text_file("hand.popup.json");
+  a = run(bin + " add hand.popup.json --on base --auto --width 10");
+  CHECK(a.rc == 2);
+  CHECK(read_text_file("hand.popup.json") == before);
+
+  // auto on a design: in place only with --keep (or --force); an unknown id is named.
+  a = run(bin + " auto hand.popup.json -q");
+  CHECK(a.rc == 2);
+  CHECK(a.out.find("--keep") != std::string::npos);
+  a = run(bin + " auto hand.popup.json --keep 7 -q");
+  CHECK(a.rc == 2);
+  CHECK(a.out.find("--keep 7") != std::string::npos);
+  CHECK(read_text_file("hand.popup.json") == before);
+  // --keep 2 keeps what it stands on too, and lays out the rest around them.
+  const int child = added.components[1].id;
+  a = run(bin + " auto hand.popup.json --keep " + std::to_string(child) + " -o kept.popup.json --force -q");
+  INFO(a.out);
+  REQUIRE(a.rc == 0);
+  CHECK(read_text_file("hand.popup.json") == before);
+  const Design kept = load_design("kept.popup.json");
+  for (const int id : {1, child}) {
+    const Component* k = kept.find(id);
+    REQUIRE(k);
+    CHECK(same_component(*k, *added.find(id)));
+  }
+  CHECK(run(bin + " check kept.popup.json").rc == 0);
+  CHECK(run(bin + " verify kept.popup.json").rc == 0);
+  CHECK(front_of("kept.popup.json") >= hand_front - 0.005);
+}
+
 TEST_CASE("auto: refusals name the file and write nothing") {
   const std::string bin = POPUP90_BIN;
   write_stl_binary("box2.stl", prism_x({{0, 0}, {-25, 0}, {-25, 30}, {0, 30}}, 0, 40));

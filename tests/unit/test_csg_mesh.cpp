@@ -233,3 +233,31 @@ TEST_CASE("automatic layout: one component carries a box's front, within the hei
   const popup90::layout::Proposal t = popup90::layout::propose(d, box, tight);
   CHECK(d.print.T + t.relief <= 0.2 * 30 + 1e-9);
 }
+
+TEST_CASE("automatic layout: the staircase bound, known by construction") {
+  popup90::Design d;
+  d.name = "bound";
+  d.base = {60, 45, 40};
+  d.target = popup90::Target{"t.stl", 1, "z", {0, 0, 0}, true};
+  // A box: one riser behind its front face carries all of it.
+  const popup90::layout::Proposal box = popup90::layout::propose(d, box_mesh({10, -25, -1}, {50, 5, 30}));
+  CHECK(box.bound >= 0.99);
+  CHECK(box.front <= box.bound + 1e-9);
+  // A block overhanging a lower one by 20 mm, twice the deepest relief the cap allows (0.35 of
+  // 31 mm less T, and 1 mm): the staircase's risers recede as they rise, so a riser serving the
+  // upper front is 20 mm in front of the lower one, or the upper one is out of reach. Each front
+  // face is half the front; the bound keeps one and some rows of the other (the chains' relaxed
+  // monotonicity), never both.
+  popup90::Mesh two = box_mesh({10, -10, -1}, {50, 5, 15});
+  const popup90::Mesh top = box_mesh({10, -30, 15.5}, {50, 5, 30});
+  for (const auto& t : top.triangles) two.triangles.push_back({t[0] + 8, t[1] + 8, t[2] + 8});
+  two.vertices.insert(two.vertices.end(), top.vertices.begin(), top.vertices.end());
+  const popup90::layout::Proposal over = popup90::layout::propose(d, two);
+  CHECK(over.bound < 0.8);
+  CHECK(over.bound > 0.45);
+  CHECK(over.front <= over.bound + 1e-9);
+  // With a cap deep enough for the overhang, both faces are within reach.
+  popup90::layout::Options deep;
+  deep.ratio_cap = 0.9;
+  CHECK(popup90::layout::propose(d, two, deep).bound >= 0.99);
+}

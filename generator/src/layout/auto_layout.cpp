@@ -1,128 +1,17 @@
-// The voxel model and the segmentation DP of automatic layout (auto_layout.hpp).
-//
-// Cells: i along x from the base's left end, j up from the floor, k forward from the wall (depth),
-// all h wide. A V plane at depth k lies between cells k-1 and k; its relief is what of the target
-// lies in front of it (cells k, k+1, ...) in the rows of its band; an H plane at height j lies
-// between rows j-1 and j, its relief above it. A relief is counted only where it touches its plane
-// along the row (column) it follows: the builder removes pieces not connected to the hinge, and a
-// run from the plane is what surely is connected.
+// The segmentation DP of automatic layout (auto_layout.hpp) on the voxel model (voxel_model.hpp).
 #include "popup90/layout/auto_layout.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <tuple>
 
-#include "popup90/geom/coverage.hpp"
+#include "voxel_model.hpp"
 
 namespace popup90::layout {
 
 namespace {
-
-struct Model {
-  double h = 1;
-  int nx = 0, nj = 0, nk = 0;
-  std::vector<uint8_t> full;  // [(i * nj + j) * nk + k]
-  // Where a hinge surely meets the target: the cell full, and its neighbours but the one across
-  // the patch's visible face (an H patch's top may lie in the target's top face, a V patch's
-  // front in its front face): bit 1 for H hinges (not above), 2 for V hinges (not in front),
-  // 4 for convex folds (neither).
-  std::vector<uint8_t> deep;
-  std::vector<float> pv;   // [(i * nk + k) * (nj + 1) + j]: weight of V reliefs at depth k, rows < j
-  std::vector<float> ph;   // [(i * nj + j) * (nk + 1) + k]: weight of H reliefs at height j, depths < k
-  std::vector<int> front;  // [i * nj + j]: the front-most full cell of the row (-1: none)
-  std::vector<int> top;    // [i * nk + k]: the top full cell of the column (-1: none)
-  double weight = 0;       // front-visible samples in the base
-
-  bool in_grid(int i, int j, int k) const { return i >= 0 && j >= 0 && k >= 0 && i < nx && j < nj && k < nk; }
-  size_t cell(int i, int j, int k) const { return (size_t(i) * nj + j) * nk + k; }
-  bool at(int i, int j, int k) const { return in_grid(i, j, k) && full[cell(i, j, k)]; }
-  bool inside(int i, int j, int k, uint8_t bit) const { return in_grid(i, j, k) && (deep[cell(i, j, k)] & bit); }
-  // The V relief weight of column i at depth k over rows [j0, j1).
-  float v_gain(int i, int k, int j0, int j1) const {
-    const float* p = &pv[(size_t(i) * nk + k) * (nj + 1)];
-    return p[j1] - p[j0];
-  }
-  float h_gain(int i, int j, int k0, int k1) const {
-    const float* p = &ph[(size_t(i) * nj + j) * (nk + 1)];
-    return p[k1] - p[k0];
-  }
-};
-
-Model build_model(const Design& d, const Mesh& target, const Options& o) {
-  Model m;
-  const double U = d.base.width, H = d.base.height, D = d.base.depth;
-  m.h = o.voxel > 0 ? o.voxel : std::max(0.5, std::max({U, H, D}) / 150);
-  const double h = m.h;
-  m.nx = int(std::ceil(U / h)), m.nj = int(std::ceil(H / h)), m.nk = int(std::ceil(D / h));
-  // One more layer of cells below the floor and behind the wall: the target reaches past both
-  // (the base fold runs through it), and a hinge there is inside it only if it does.
-  const VoxelGrid g = voxelize(target, Vec3(0, -m.nk * h, -h), h, m.nx, m.nk + 1, m.nj + 1);
-  auto ext = [&](int i, int j, int k) {  // j, k from -1
-    return i >= 0 && i < m.nx && j >= -1 && j < m.nj && k >= -1 && k < m.nk && g.at(i, m.nk - 1 - k, j + 1);
-  };
-  m.full.assign(size_t(m.nx) * m.nj * m.nk, 0);
-  m.deep.assign(m.full.size(), 0);
-  for (int i = 0; i < m.nx; ++i)
-    for (int j = 0; j < m.nj; ++j)
-      for (int k = 0; k < m.nk; ++k) {
-        const size_t q = m.cell(i, j, k);
-        m.full[q] = ext(i, j, k);
-        const bool core = ext(i, j, k) && ext(i - 1, j, k) && ext(i + 1, j, k) && ext(i, j - 1, k) && ext(i, j, k - 1);
-        const bool above = ext(i, j + 1, k), front = ext(i, j, k + 1);
-        m.deep[q] = uint8_t(core ? (front ? 1 : 0) | (above ? 2 : 0) | 4 : 0);
-      }
-  // Front-visible samples per cell.
-  std::vector<float> w(m.full.size(), 0);
-  const Box3 base{{0, -D, 0}, {U, 0, H}};
-  for (const SurfaceSample& s : surface_samples(target, base, o.samples, o.seed)) {
-    if (!s.front) continue;
-    const int i = std::clamp(int(s.p.x / h), 0, m.nx - 1), j = std::clamp(int(s.p.z / h), 0, m.nj - 1);
-    const int k = std::clamp(int(-s.p.y / h), 0, m.nk - 1);
-    w[m.cell(i, j, k)] += 1;
-    m.weight += 1;
-  }
-  // A run from the plane: its full cells and the cell past its end (where the surface is).
-  // runs(n, full, weight, first): run[u] for u from n - 1 down to 0, and the first full u met.
-  std::vector<float> run(std::max(m.nj, m.nk) + 1);
-  auto runs = [&](int n, auto full, auto weight, int& first) {
-    float acc = 0;
-    for (int u = n - 1; u >= 0; --u) {
-      if (!full(u)) {
-        run[u] = 0, acc = weight(u);
-        continue;
-      }
-      if (first < 0) first = u;
-      acc += weight(u);
-      run[u] = acc;
-    }
-  };
-  m.pv.assign(size_t(m.nx) * m.nk * (m.nj + 1), 0);
-  m.ph.assign(size_t(m.nx) * m.nj * (m.nk + 1), 0);
-  m.front.assign(size_t(m.nx) * m.nj, -1);
-  m.top.assign(size_t(m.nx) * m.nk, -1);
-  for (int i = 0; i < m.nx; ++i) {
-    for (int j = 0; j < m.nj; ++j) {  // V: from depth k forward
-      runs(
-          m.nk, [&](int k) { return m.at(i, j, k); }, [&](int k) { return w[m.cell(i, j, k)]; },
-          m.front[size_t(i) * m.nj + j]);
-      for (int k = 0; k < m.nk; ++k) {
-        const size_t q = (size_t(i) * m.nk + k) * (m.nj + 1) + j;
-        m.pv[q + 1] = m.pv[q] + run[k];
-      }
-    }
-    for (int k = 0; k < m.nk; ++k) {  // H: from height j up
-      runs(
-          m.nj, [&](int j) { return m.at(i, j, k); }, [&](int j) { return w[m.cell(i, j, k)]; },
-          m.top[size_t(i) * m.nk + k]);
-      for (int j = 0; j < m.nj; ++j) {
-        const size_t q = (size_t(i) * m.nj + j) * (m.nk + 1) + k;
-        m.ph[q + 1] = m.ph[q] + run[j];
-      }
-    }
-  }
-  return m;
-}
 
 // A concave fold to place components on: its columns, floor row, wall depth, and how high and
 // deep its components may reach; what a component there takes from the parent, per column.
@@ -130,11 +19,12 @@ struct Socket {
   int i0 = 0, i1 = 0;  // columns [i0, i1)
   int jf = 0, kw = 0;  // floor row, wall depth
   int jmax = 0, kmax = 0;
-  int parent = 0;             // component id (0: the base)
-  std::vector<float> loss;    // per column from i0 (H-children: the parent's H relief there)
-  int loss_lo = 0;            // the columns `loss` covers: [loss_lo, loss_lo + size)
-  std::vector<uint8_t> must;  // per column from i0: a component must stand there (empty: none)
-  int levels = 1;             // this socket's components, and as many levels on them
+  int parent = 0;                // component id (0: the base)
+  std::vector<float> loss;       // per column from i0 (H-children: the parent's H relief there)
+  int loss_lo = 0;               // the columns `loss` covers: [loss_lo, loss_lo + size)
+  std::vector<uint8_t> must;     // per column from i0: a component must stand there (empty: none)
+  std::vector<uint8_t> blocked;  // per column from i0: none may stand there (a kept one, its gaps)
+  int levels = 1;                // this socket's components, and as many levels on them
   // A parent's V fold: its components stand in front of its V plane (depth parent_kV), under its
   // H; their V relief replaces the parent's in their rows, their H relief is the parent's block.
   bool front = false;
@@ -157,6 +47,7 @@ struct Pick {
   // The components on its H fold it needs (its H relief is deeper than the cap allows where they
   // stand): found with it, kept with it.
   std::shared_ptr<const std::vector<Pick>> kids;
+  int kept = 0;  // a kept component's id (0: a new one)
 };
 
 // The socket of the components standing on a component's H fold: above its H plane, in front of
@@ -226,6 +117,9 @@ class SocketSearch {
     if (ok) *ok = true;
     must_count_.assign(n_ + 1, 0);
     for (int c = 0; c < n_; ++c) must_count_[c + 1] = must_count_[c] + (c < int(sk_.must.size()) && sk_.must[c]);
+    blocked_count_.assign(n_ + 1, 0);
+    for (int c = 0; c < n_; ++c)
+      blocked_count_[c + 1] = blocked_count_[c] + (c < int(sk_.blocked.size()) && sk_.blocked[c]);
     if (empty()) {
       if (ok) *ok = must_count_.back() == 0;
       return {};
@@ -455,6 +349,7 @@ class SocketSearch {
       for (int s = 0; s + L_.wmin <= e; ++s) {
         const Seg& g = at(s, e);
         if (g.value <= -1e299 || (only_measured_ && !g.measured)) continue;
+        if (blocked_count_[e] != blocked_count_[s]) continue;
         const int before_end = s == 0 ? 0 : std::max(0, s - L_.gap);
         if (!free_of_must(before_end, s)) continue;
         const double before = s == 0 ? 0 : best[before_end];
@@ -489,7 +384,8 @@ class SocketSearch {
   std::vector<uint8_t> convex_, wall_, foot_;
   std::vector<int> mf_, mt_;
   std::vector<Seg> seg_;
-  std::vector<int> must_count_;  // prefix counts of `must` columns
+  std::vector<int> must_count_;     // prefix counts of `must` columns
+  std::vector<int> blocked_count_;  // and of `blocked` ones
   double lambda_ = 0;
   int measures_ = 0;
   static constexpr int kMeasures = 300;    // segments measured per socket before only those count
@@ -499,7 +395,8 @@ class SocketSearch {
 
 double round_mm(double v) { return std::round(v * 100) / 100; }
 
-Proposal search(const Model& m, const Design& d, const Options& o, double lambda, double target_height) {
+Proposal search(const Model& m, const Design& d, const Options& o, const Around& around, double lambda,
+                double target_height) {
   const PrintParams& p = d.print;
   const double h = m.h;
   Limits L{};
@@ -517,9 +414,60 @@ Proposal search(const Model& m, const Design& d, const Options& o, double lambda
   out.voxel = h, out.target_height = target_height, out.front_samples = size_t(m.weight);
   if (L.deepest < 1 || m.weight <= 0) return out;
 
+  // The kept components in cells (absolute: x from the base's left end, floors and walls of
+  // their folds as the sockets below have them).
+  struct Cells {
+    int s, e, jH, kV;
+    double x0, floor, wall;  // mm
+  };
+  auto find_kept = [&](int id) -> const Component* {
+    for (const Component& c : around.kept)
+      if (c.id == id) return &c;
+    return nullptr;
+  };
+  std::vector<std::pair<int, Cells>> kept;  // by id, parents first
+  auto kept_cells = [&](int id) -> const Cells* {
+    for (const auto& [k, c] : kept)
+      if (k == id) return &c;
+    return nullptr;
+  };
+  for (const Component& c : around.kept) {
+    double x0 = c.x, floor = 0, wall = 0;
+    if (c.parent != 0) {
+      const Cells* q = kept_cells(c.parent);
+      const Component* pc = find_kept(c.parent);
+      if (!q || !pc) continue;  // its parent is not kept: nor is it
+      x0 += q->x0;
+      floor = c.fold == FoldKind::horizontal ? q->floor + pc->height : q->floor;
+      wall = c.fold == FoldKind::horizontal ? q->wall : q->wall + pc->depth;
+    }
+    // Outward to whole cells: what is blocked for new components covers the kept one.
+    kept.emplace_back(
+        c.id, Cells{int(std::floor(x0 / h + 1e-6)), int(std::ceil((x0 + c.width) / h - 1e-6)),
+                    int(std::lround((floor + c.height) / h)), int(std::lround((wall + c.depth) / h)), x0, floor, wall});
+  }
+  // The kept components on one fold, as picks; their columns and gaps are blocked in `sk`.
+  auto fixed_on = [&](Socket& sk, int parent, FoldKind kind) {
+    std::vector<Pick> out;
+    sk.blocked.assign(size_t(std::max(0, sk.i1 - sk.i0)), 0);
+    for (const Component& c : around.kept) {
+      if (c.parent != parent || c.fold != kind) continue;
+      const Cells* q = kept_cells(c.id);
+      if (!q) continue;
+      out.push_back({q->s, q->e, q->jH, q->kV, 0, 0, nullptr, c.id});
+      for (int i = q->s - L.gap; i < q->e + L.gap; ++i)
+        if (i >= sk.i0 && i < sk.i1) sk.blocked[size_t(i - sk.i0)] = 1;
+    }
+    return out;
+  };
+  auto searched = [&](int parent, FoldKind kind) {
+    return !around.fold || (around.fold->component == parent && around.fold->kind == kind);
+  };
+
   struct Open {
     Socket sk;
     std::shared_ptr<const std::vector<Pick>> forced;  // its components, found with the parent's
+    FoldKind kind = FoldKind::base;
   };
   std::vector<Open> todo;
   Socket root;
@@ -527,52 +475,73 @@ Proposal search(const Model& m, const Design& d, const Options& o, double lambda
   root.jf = 0, root.kw = 0;
   root.jmax = int(std::floor((d.base.height - p.T - 0.5) / h));
   root.kmax = int(std::floor((d.base.depth - p.T - 0.5) / h));
-  root.levels = o.levels;
-  todo.push_back({root, nullptr});
+  root.levels = around.fold ? (around.fold->component == 0 ? around.fold_levels : 0) : o.levels;
+  todo.push_back({root, nullptr, FoldKind::base});
   int next_id = 1;
+  for (const Component& c : around.kept) next_id = std::max(next_id, c.id + 1);
   double total = 0, deepest = 0;
   for (size_t t = 0; t < todo.size(); ++t) {
-    const Socket sk = todo[t].sk;
-    const std::vector<Pick> picks = todo[t].forced ? *todo[t].forced : SocketSearch(m, sk, L).run(lambda);
+    Socket sk = todo[t].sk;
+    std::vector<Pick> picks = fixed_on(sk, sk.parent, todo[t].kind);
+    if (todo[t].forced)
+      picks.insert(picks.end(), todo[t].forced->begin(), todo[t].forced->end());
+    else if (sk.levels >= 1 && searched(sk.parent, todo[t].kind)) {
+      const std::vector<Pick> found = SocketSearch(m, sk, L).run(lambda);
+      picks.insert(picks.end(), found.begin(), found.end());
+    }
+    std::sort(picks.begin(), picks.end(), [](const Pick& a, const Pick& b) { return a.s < b.s; });
     for (const Pick& pk : picks) {
       Planned pl;
-      pl.c.id = next_id++;
-      pl.c.parent = sk.parent;
-      pl.c.fold = sk.parent == 0 ? FoldKind::base : sk.front ? FoldKind::vertical : FoldKind::horizontal;
-      pl.c.x = pk.s * h;  // absolute until the end
-      pl.c.width = round_mm((pk.e - pk.s) * h);
-      pl.c.height = round_mm((pk.jH - sk.jf) * h);
-      pl.c.depth = round_mm((pk.kV - sk.kw) * h);
-      double own = pk.value;
-      if (pk.kids)
-        for (const Pick& q : *pk.kids) own -= q.value - lambda;
-      pl.gain = own / m.weight;
-      pl.relief = pk.relief * h;
-      total += own;
-      deepest = std::max(deepest, pl.relief);
+      if (const Component* c = pk.kept ? find_kept(pk.kept) : nullptr) {
+        pl.c = *c, pl.kept = true;
+      } else {
+        pl.c.id = next_id++;
+        pl.c.parent = sk.parent;
+        pl.c.fold = todo[t].kind;
+        pl.c.x = pk.s * h;  // absolute until the end
+        pl.c.width = round_mm((pk.e - pk.s) * h);
+        pl.c.height = round_mm((pk.jH - sk.jf) * h);
+        pl.c.depth = round_mm((pk.kV - sk.kw) * h);
+        double own = pk.value;
+        if (pk.kids)
+          for (const Pick& q : *pk.kids) own -= q.value - lambda;
+        pl.gain = own / m.weight;
+        pl.relief = pk.relief * h;
+        total += own;
+        deepest = std::max(deepest, pl.relief);
+      }
       for (auto& q : out.components)
         if (q.c.id == sk.parent) q.leaf = false;
       out.components.push_back(pl);
-      if (sk.levels > 1) {
+      const bool kept_kids =
+          std::any_of(around.kept.begin(), around.kept.end(), [&](const Component& c) { return c.parent == pl.c.id; });
+      if (sk.levels > 1 || kept_kids || (around.fold && around.fold->component == pl.c.id)) {
+        // On its H fold; and in front of its V plane, on the same floor (one level: what stands
+        // on them would meet its blocks).
         Socket ch = h_socket(m, L, sk, pk);
         ch.parent = pl.c.id;
-        if (pk.kids || ch.i1 - ch.i0 >= L.wmin) todo.push_back({ch, pk.kids});
-        // And in front of its V plane, on the same floor (one level: what stands on them would
-        // meet its blocks).
         Socket fr;
         fr.parent = pl.c.id;
         fr.front = true, fr.parent_kV = pk.kV;
         fr.i0 = pk.s + L.margin, fr.i1 = pk.e - L.margin;
         fr.jf = sk.jf, fr.kw = pk.kV, fr.jmax = pk.jH - L.amin, fr.kmax = sk.kmax;
         fr.levels = 1;
-        if (fr.i1 - fr.i0 >= L.wmin) todo.push_back({fr, nullptr});
+        if (around.fold && around.fold->component == pl.c.id)
+          (around.fold->kind == FoldKind::horizontal ? ch : fr).levels = around.fold_levels;
+        else if (around.fold)
+          ch.levels = fr.levels = 0;
+        if (pk.kids || ch.i1 - ch.i0 >= L.wmin || kept_kids) todo.push_back({ch, pk.kids, FoldKind::horizontal});
+        if (fr.i1 - fr.i0 >= L.wmin || kept_kids) todo.push_back({fr, nullptr, FoldKind::vertical});
       }
     }
   }
   // Offsets from the parent's left end; sizes to 0.01 mm.
-  std::vector<double> x0(next_id, 0);
-  for (auto& q : out.components) x0[q.c.id] = q.c.x;
-  for (auto& q : out.components) q.c.x = round_mm(q.c.x - (q.c.parent == 0 ? 0 : x0[q.c.parent]));
+  std::map<int, double> x0;
+  for (auto& q : out.components)
+    if (!q.kept) x0[q.c.id] = q.c.x;
+  for (const auto& [id, q] : kept) x0[id] = q.x0;
+  for (auto& q : out.components)
+    if (!q.kept) q.c.x = round_mm(q.c.x - (q.c.parent == 0 ? 0 : x0[q.c.parent]));
   out.front = total / m.weight;
   out.relief = deepest;
   return out;
@@ -580,7 +549,7 @@ Proposal search(const Model& m, const Design& d, const Options& o, double lambda
 
 }  // namespace
 
-Proposal propose(const Design& d, const Mesh& target, const Options& o) {
+Proposal propose(const Design& d, const Mesh& target, const Options& o, const Around& around) {
   const Model m = build_model(d, target, o);
   const double th = height_in_base(vertex_bounds(target), d.base);
   // Fewer components at equal coverage: each must add more than lambda; raised until the
@@ -588,10 +557,13 @@ Proposal propose(const Design& d, const Mesh& target, const Options& o) {
   double lambda = 0.002 * m.weight;
   Proposal best;
   for (int round = 0; round < 30; ++round) {
-    best = search(m, d, o, lambda, th);
-    if (int(best.components.size()) <= o.max_components) break;
+    best = search(m, d, o, around, lambda, th);
+    const auto fresh =
+        std::count_if(best.components.begin(), best.components.end(), [](const Planned& q) { return !q.kept; });
+    if (fresh <= o.max_components) break;
     lambda *= 1.5;
   }
+  if (o.bound) best.bound = staircase_bound(m, o.ratio_cap * th - d.print.T, 1.0, d.print.T);
   return best;
 }
 

@@ -46,13 +46,18 @@ size_t drop_subtree(std::vector<layout::Planned>& tree, int id) {
   return before - tree.size();
 }
 
-// The leaf that adds least, preferring those `named` (ids a failure names), else any leaf.
+bool is_kept(const std::vector<layout::Planned>& tree, int id) {
+  return std::any_of(tree.begin(), tree.end(), [&](const layout::Planned& p) { return p.c.id == id && p.kept; });
+}
+
+// The new leaf that adds least, preferring those `named` (ids a failure names), else any new
+// leaf (0: none; kept components are never dropped).
 int weakest_leaf(const std::vector<layout::Planned>& tree, const std::vector<int>& named) {
   int best = 0;
   double gain = 1e300;
   for (int pass = 0; pass < 2 && best == 0; ++pass)
     for (const auto& p : tree) {
-      if (!is_leaf(tree, p.c.id)) continue;
+      if (!is_leaf(tree, p.c.id) || p.kept) continue;
       if (pass == 0 && std::find(named.begin(), named.end(), p.c.id) == named.end()) continue;
       if (p.gain < gain) gain = p.gain, best = p.c.id;
     }
@@ -88,7 +93,9 @@ std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d,
   const Mesh m0 = read_target(raw);
   const Box3 b0 = vertex_bounds(m0);
   const Vec3 centre = (b0.min + b0.max) * 0.5;
-  layout::Options coarse = o;
+  layout::Options ranking = o;
+  ranking.bound = false;  // only the chosen one's
+  layout::Options coarse = ranking;
   coarse.samples = std::min<size_t>(o.samples, 10000);
   const Vec3 e = b0.max - b0.min;
   // Half the search's resolution (auto_layout.hpp: the base's largest side / 150, at least 0.5 mm).
@@ -122,7 +129,7 @@ std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d,
     const size_t n = coarse_front[k].second;
     pr.status("choosing the orientation: " + all[n].str() + " (finer)", all.size() + k, all.size() + 4);
     const Way w = place(all[n]);
-    fine.emplace_back(-layout::propose(w.d, w.placed, o).front, n);
+    fine.emplace_back(-layout::propose(w.d, w.placed, ranking).front, n);
   }
   std::stable_sort(fine.begin(), fine.end());
   std::vector<std::pair<Orientation, Design>> out;
@@ -151,7 +158,7 @@ std::vector<Orientation> orientations() {
 namespace {
 
 // The layout of one placement: proposed, then confirmed (see auto_design.hpp).
-AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
+AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& around, Progress& pr) {
   AutoResult r;
   const auto t0 = std::chrono::steady_clock::now();
   TargetCache targets;
@@ -159,23 +166,34 @@ AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
   pr.status("reading the target");
   const Prepared empty = prepare(d, nullptr, Upto::checks, &targets);
   pr.status("searching a layout (voxel model)");
-  r.proposal = layout::propose(d, *empty.target, o);
+  r.proposal = layout::propose(d, *empty.target, o, around);
   r.search_seconds = seconds_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<layout::Planned> tree = r.proposal.components;
-  const double cap = o.ratio_cap;
+  double cap = o.ratio_cap;
   const Box3 base{{0, -d.base.depth, 0}, {d.base.width, 0, d.base.height}};
   r.target_height = height_in_base(empty.target_info.bbox, d.base);
+  if (!around.kept.empty() && r.target_height > 0) {
+    // The kept components' print may be taller than the cap already: new ones are not to blame.
+    d.components = around.kept;
+    pr.status("measuring the kept components' print");
+    const Prepared k = prepare(d, nullptr, Upto::program, &targets);
+    const Box3 b = analyze(as_stored(k.engine->print(k.program))).bbox;
+    cap = std::max(cap, (b.max.z - b.min.z) / r.target_height);
+  }
   for (;;) {
     d.components = components_of(tree);
     const Kinematics k(d);
     const std::vector<Violation> v = check_constraints(d, k);
     if (!v.empty()) {
-      const int id = v.front().component;
-      if (id == 0) throw Error(d.source_path + ": automatic layout: " + v.front().str());
+      // The first one a new component breaks (a kept one's: the new one beside it that adds least).
+      const auto fresh = std::find_if(
+          v.begin(), v.end(), [&](const Violation& x) { return x.component != 0 && !is_kept(tree, x.component); });
+      const Violation& x = fresh != v.end() ? *fresh : v.front();
+      const int id = fresh != v.end() ? x.component : weakest_leaf(tree, {});
+      if (id == 0) throw Error(d.source_path + ": automatic layout: " + x.str());
       const size_t n = drop_subtree(tree, id);
-      r.dropped.push_back("component " + std::to_string(id) + (n > 1 ? " and what stands on it" : "") + ": " +
-                          v.front().str());
+      r.dropped.push_back("component " + std::to_string(id) + (n > 1 ? " and what stands on it" : "") + ": " + x.str());
       continue;
     }
     r.confirmations++;
@@ -200,6 +218,7 @@ AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
                                             [&](const auto& kv) {
                                               return kv.second.shape == PatchNotes::Shape::fallback &&
                                                      is_leaf(tree, kv.first.component) &&
+                                                     !is_kept(tree, kv.first.component) &&
                                                      parent_of(tree, kv.first.component) != 0;
                                             });
                fb != p.notes.patches.end()) {
@@ -214,11 +233,25 @@ AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
       double deepest = -1;
       int id = 0;
       for (const auto& q : tree)
-        if (is_leaf(tree, q.c.id) && q.relief > deepest) deepest = q.relief, id = q.c.id;
+        if (is_leaf(tree, q.c.id) && !q.kept && q.relief > deepest) deepest = q.relief, id = q.c.id;
       if (id) named = {id};
     }
     if (problem.empty()) {
       r.design = d;
+      r.added = int(std::count_if(tree.begin(), tree.end(), [](const layout::Planned& q) { return !q.kept; }));
+      r.added_ids.clear();
+      for (const auto& q : tree)
+        if (!q.kept) r.added_ids.push_back(q.c.id);
+      r.kept = int(tree.size()) - r.added;
+      pr.status("measuring the surface coverage");
+      const std::vector<Mesh> bodies = posed_bodies(p, 90);
+      std::vector<const Mesh*> parts;
+      for (const auto& m : bodies) parts.push_back(&m);
+      r.surface = surface_coverage(*p.target, parts, base, 1.0, o.samples, o.seed);
+      r.print_height = height;
+      r.fallbacks = p.notes.stats.fallbacks;
+      r.closest = fc.closest;
+      if (!around.kept.empty()) break;  // kept components keep their ids; new ones follow them
       // Ids 1, 2, ... in tree order (parents first), as `add` would have numbered them.
       std::vector<std::pair<int, int>> ids;
       for (size_t i = 0; i < r.design.components.size(); ++i) ids.emplace_back(r.design.components[i].id, int(i) + 1);
@@ -228,18 +261,13 @@ AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
         return 0;
       };
       for (auto& c : r.design.components) c.id = renumber(c.id), c.parent = renumber(c.parent);
-      r.print_height = height;
-      r.fallbacks = p.notes.stats.fallbacks;
-      r.closest = fc.closest;
-      pr.status("measuring the surface coverage");
-      const std::vector<Mesh> bodies = posed_bodies(p, 90);
-      std::vector<const Mesh*> parts;
-      for (const auto& m : bodies) parts.push_back(&m);
-      r.surface = surface_coverage(*p.target, parts, base, 1.0, o.samples, o.seed);
+      for (int& id : r.added_ids) id = renumber(id);
       break;
     }
-    if (tree.empty()) throw Error(d.source_path + ": automatic layout: even the bare base fails: " + problem);
     const int id = weakest_leaf(tree, named);
+    if (id == 0)
+      throw Error(d.source_path + ": automatic layout: even " +
+                  (tree.empty() ? std::string("the bare base") : "the kept components alone") + " fail: " + problem);
     drop_subtree(tree, id);
     r.dropped.push_back("component " + std::to_string(id) + ": " + problem);
   }
@@ -249,11 +277,12 @@ AutoResult lay_out(Design d, const layout::Options& o, Progress& pr) {
 
 }  // namespace
 
-AutoResult auto_design(Design d, const layout::Options& o, const AutoPlacement* choose, Progress* progress) {
+AutoResult auto_design(Design d, const layout::Options& o, const AutoPlacement* choose, Progress* progress,
+                       const layout::Around& around) {
   Progress& pr = or_silent(progress);
   if (!d.target) throw Error(d.source_path + ": automatic layout needs a target mesh");
-  if (!choose) {
-    AutoResult r = lay_out(d, o, pr);
+  if (!choose || !around.kept.empty() || around.fold) {
+    AutoResult r = lay_out(d, o, around, pr);
     pr.finish();
     return r;
   }
@@ -264,7 +293,7 @@ AutoResult auto_design(Design d, const layout::Options& o, const AutoPlacement* 
   const double ranking = seconds_since(t0);
   AutoResult first;
   for (size_t k = 0; k < std::min<size_t>(3, ranked.size()); ++k) {
-    AutoResult r = lay_out(ranked[k].second, o, pr);
+    AutoResult r = lay_out(ranked[k].second, o, around, pr);
     r.orientation = ranked[k].first.str();
     r.search_seconds += ranking;
     if (k == 0) {

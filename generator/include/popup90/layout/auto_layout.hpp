@@ -8,10 +8,12 @@
 // constraints of model/constraints.hpp are kept by the candidate sets and checked afterwards.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "popup90/geom/mesh.hpp"
 #include "popup90/model/design.hpp"
+#include "popup90/model/design_edit.hpp"
 
 namespace popup90::layout {
 
@@ -21,7 +23,8 @@ struct Options {
   double voxel = 0;         // mm; 0: the base's largest side / 150, at least 0.5
   size_t samples = 50000;   // surface samples (SPEC §7)
   uint64_t seed = 1;
-  int levels = 3;  // root components, then components on their H folds, and so on
+  int levels = 3;     // root components, then components on their H folds, and so on
+  bool bound = true;  // compute Proposal::bound
 };
 
 // One component of a proposal, with what the model expects of it.
@@ -30,18 +33,31 @@ struct Planned {
   double gain = 0;    // share of the front-visible surface it adds (its own less what its parent loses)
   double relief = 0;  // its deepest relief (mm)
   bool leaf = true;
+  bool kept = false;  // one of Around::kept, as it was
 };
 struct Proposal {
   std::vector<Planned> components;  // parents before children; ids 1, 2, ... in this order
   double front = 0;                 // predicted front coverage
-  double relief = 0;                // deepest relief (mm): the print is T + relief tall
-  double target_height = 0;         // of the target within the base box (mm)
+  // What no tree can beat at the height cap: the per-slab optimal staircase (notes §4.9) of the
+  // same samples, at SPEC §7's 1 mm (-1: not computed).
+  double bound = -1;
+  double relief = 0;         // deepest relief (mm): the print is T + relief tall
+  double target_height = 0;  // of the target within the base box (mm)
   double voxel = 0;
   size_t front_samples = 0;
 };
 
-// `d`: base, target placement and print parameters (its components are ignored); `target`: the
-// placed target (load_target(d)). Deterministic for the same inputs.
-Proposal propose(const Design& d, const Mesh& target, const Options& o = {});
+// What a search lays out around (auto --keep, add --auto): components it keeps as they are, and
+// the one fold it fills (default: every fold, the kept components' too).
+struct Around {
+  std::vector<Component> kept;  // each with its parent (or on the base), parents first
+  std::optional<FoldRef> fold;
+  int fold_levels = 2;  // on `fold`: components, and components on their folds
+};
+
+// `d`: base, target placement and print parameters (its components are ignored: `around` says
+// which stay); `target`: the placed target (load_target(d)). New components get ids above the
+// kept ones'. Options::max_components counts the new ones. Deterministic for the same inputs.
+Proposal propose(const Design& d, const Mesh& target, const Options& o = {}, const Around& around = {});
 
 }  // namespace popup90::layout

@@ -26,6 +26,8 @@ struct AutoResult {
   double search_seconds = 0, confirm_seconds = 0;
   int confirmations = 0;    // pipeline runs
   std::string orientation;  // what was chosen ("": as the design placed it)
+  int kept = 0, added = 0;  // components kept (Around) and new ones
+  std::vector<int> added_ids;
   double ratio() const { return target_height > 0 ? print_height / target_height : 0; }
 };
 
@@ -45,8 +47,10 @@ std::vector<Orientation> orientations();
 // `d`: a design with base, target and print parameters (components are replaced); its
 // source_path places the target. With `choose`, the target's orientation is chosen too (each of
 // orientations() scored on a coarse voxel model, the base fitted to each) and the base refitted.
-// Throws Error when not even an empty layout can be confirmed.
+// With `around`, d's placement is kept and the layout goes around its kept components (auto
+// --keep) or fills one fold (add --auto); they are never dropped, and keep their ids.
+// Throws Error when not even an empty layout (or the kept components alone) can be confirmed.
 AutoResult auto_design(Design d, const layout::Options& o, const AutoPlacement* choose = nullptr,
-                       Progress* progress = nullptr);
+                       Progress* progress = nullptr, const layout::Around& around = {});
 
 }  // namespace popup90
