@@ -36,6 +36,49 @@ def triangles(path):
     return int(head[2]) if head[0] == "OFF" else int(head[1])
 
 
+REF = os.path.join(ROOT, "..", "shared", "data", "reference")
+
+
+def figures(design, name):
+    """verify, then a native render whose report gives the figures (SPEC section 7)."""
+    v = subprocess.run([POPUP, "verify", design], capture_output=True, text=True)
+    stl = os.path.join(WORK, "out", name + ".stl")
+    r = subprocess.run([POPUP, "render", design, "--engine", "native", "-o", stl, "--force"], capture_output=True,
+                       text=True)
+    rep = json.load(open(stl[:-4] + ".report.json")) if r.returncode == 0 else None
+    return dict(front=rep["coverage"]["surface"]["front"] if rep else float("nan"),
+                ratio=rep["table1"]["ratio"] if rep else float("nan"),
+                components=len(json.load(open(design))["components"]),
+                verify="clean" if v.returncode == 0 else "NOT clean",
+                render="one closed manifold piece" if r.returncode == 0 else "failed")
+
+
+def authors_rows():
+    """The bunny at the authors' own ratio: their layout on their mesh, auto on their mesh and on npm's."""
+    mesh, layout = os.path.join(REF, "bunny.stl"), os.path.join(REF, "bunny_layout.txt")
+    if not (os.path.exists(mesh) and os.path.exists(layout)):
+        return ["", f"The authors' bunny ({REF}) is absent: its rows are skipped."]
+    theirs = os.path.join(WORK, "authors.popup.json")
+    subprocess.run([POPUP, "import-layout", layout, "--base", "100,73.483635,44.757919", "--scale", "10", "--up", "y",
+                    "--target", mesh, "-o", theirs, "--force"], check=True, capture_output=True)
+    a = figures(theirs, "authors")
+    rows = [("the authors' layout, their mesh", a, 0.0)]
+    for label, src, args in [("auto, their mesh", mesh, ["--scale", "10"]),
+                             ("auto, npm's bunny", os.path.join(ROOT, "examples", "bunny", "bunny.off"),
+                              ["--size", "90"])]:
+        out = os.path.join(WORK, "authors_auto.popup.json")
+        t0 = time.monotonic()
+        subprocess.run([POPUP, "auto", src, "-o", out, "--ratio", f"{a['ratio']:.3f}", "--force", "-q"] + args,
+                       check=True, capture_output=True)
+        rows.append((label, figures(out, "authors_auto"), time.monotonic() - t0))
+    lines = ["", f"The bunny at the authors' ratio (`popup90 auto ... --ratio {a['ratio']:.3f}`, their layout's own):", "",
+             "| layout | components | front coverage | ratio | seconds | verify |", "|---|---|---|---|---|---|"]
+    for label, x, sec in rows:
+        lines.append(f"| {label} | {x['components']} | {x['front']:.3f} | {x['ratio']:.3f} | "
+                     f"{sec:.1f} | {x['verify']}, {x['render']} |")
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--ratio", type=float, default=0.35)
@@ -61,6 +104,8 @@ def main():
         d = json.load(open(design))
         orient = next((l.split("orientation: ")[1].split(" (")[0] for l in p.stderr.splitlines()
                        if l.startswith("orientation: ")), "")
+        rect = next((int(l.split(", ")[-1].split(" patches kept")[0]) for l in p.stderr.splitlines()
+                     if "patches kept their rectangle" in l), 0)
         bound = next((float(l.split("cover more than ")[1].split(" %")[0]) / 100 for l in p.stderr.splitlines()
                       if "cover more than " in l), float("nan"))
         rows.append((name, path, dict(front=rep["coverage"]["surface"]["front"] if rep else float("nan"),
@@ -69,7 +114,7 @@ def main():
                                       components=len(d["components"]), seconds=seconds,
                                       verify="clean" if v.returncode == 0 else "NOT clean",
                                       render="one closed manifold piece" if r.returncode == 0 else "failed",
-                                      orientation=orient, bound=bound), ""))
+                                      orientation=orient, bound=bound, rect=rect), ""))
         print(name, rows[-1][2], file=sys.stderr)
     fronts = [x[2]["front"] for x in rows if x[2]]
     lines = ["# popup90 auto: automatic layout over real meshes (issue 16)", "",
@@ -78,17 +123,21 @@ def main():
              "and repairing the mesh included; then `popup90 verify` and a native render, whose report gives the figures).",
              "The bound is the per-slab optimal staircase at the ratio cap (autolayout-notes 4.9,",
              "generator/src/layout/staircase_bound.cpp): no tree whose reliefs keep the cap covers more of the front.",
-             "", "| mesh | triangles | orientation chosen | components | front coverage | bound | all surface | ratio | seconds | verify |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "", "Rectangles: patches the target would not trim (their hinges miss it, or trimming would split",
+             "them), kept whole as the builder's fallback and said in the report.",
+             "", "| mesh | triangles | orientation chosen | components | rectangles | front coverage | bound | all surface | ratio | seconds | verify |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, path, x, err in rows:
         if not x:
-            lines.append(f"| {name} | {triangles(path)} | - | - | - | - | - | - | - | auto failed: {err} |")
+            lines.append(f"| {name} | {triangles(path)} | - | - | - | - | - | - | - | - | auto failed: {err} |")
             continue
-        lines.append(f"| {name} | {triangles(path)} | {x['orientation']} | {x['components']} | {x['front']:.3f} | "
+        lines.append(f"| {name} | {triangles(path)} | {x['orientation']} | {x['components']} | {x['rect']} | {x['front']:.3f} | "
                      f"{x['bound']:.3f} | {x['all']:.3f} | {x['ratio']:.3f} | {x['seconds']:.1f} | {x['verify']}, {x['render']} |")
     if fronts:
         lines += ["", f"Median front coverage {statistics.median(fronts):.3f}, minimum {min(fronts):.3f} over {len(fronts)} "
                   f"meshes; every ratio <= {a.ratio}: {all(x[2]['ratio'] <= a.ratio + 1e-9 for x in rows if x[2])}."]
+    if not a.only:
+        lines += authors_rows()
     with open(os.path.join(ROOT, "bench", "AUTO.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -21,6 +21,8 @@ add_dependencies(popup90_resources popup90_resources_header)
 # CGAL headers are slow to compile: only model/target_mesh.cpp, native/native_engine.cpp and
 # verify/fold_check.cpp include them.
 add_compile_definitions(POPUP90_VERSION="${PROJECT_VERSION}")
+find_package(Threads REQUIRED)
+
 function(popup90_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(popup90_${name} STATIC ${L_SOURCES})
@@ -37,7 +39,7 @@ endfunction()
 popup90_layer(base
   SOURCES src/base/cleanup.cpp src/base/error.cpp src/base/files.cpp src/base/json_reader.cpp src/base/output_set.cpp
           src/base/process.cpp src/base/progress.cpp
-  PUBLIC nlohmann_json::nlohmann_json)
+  PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
 # Everything that may include CGAL agrees on it (lazy-exact locks cost 12-30 %, bench/).
 target_compile_definitions(popup90_base PUBLIC CGAL_HAS_NO_THREADS)
 popup90_layer(geom SOURCES src/geom/coverage.cpp src/geom/mesh.cpp src/geom/mesh_3mf.cpp src/geom/projection.cpp

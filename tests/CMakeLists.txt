@@ -49,7 +49,7 @@ foreach(pair "standalone|a standalone*" "guards|an edited*" "targets.native|targ
              "sweep.tower|sweep: the tower*" "sweep.reference|sweep: the authors'*" "sweep.tutorial|sweep: the README tutorial*"
              "sweep.sunk|sweep: the bunny sunk*"
              "auto.box|auto: a box against*" "auto.step|auto: a box on a box*" "auto.orientation|auto: a step on its side*"
-             "auto.refused|auto: refusals*" "auto.keep|auto: --keep and add --auto*"
+             "auto.refused|auto: refusals*" "auto.keep|auto: --keep and add --auto*" "auto.round|auto: a sphere and a torus*"
              "tune.plate|tune: the calibration plate*" "tune.refused|tune: a calibration plate that*" "tune.profiles|tune: a profile*")
   string(REPLACE "|" ";" pair ${pair})
   list(GET pair 0 name)

@@ -85,7 +85,9 @@ int run_auto(const AutoArgs& a) {
   TerminalProgress progress(a.quiet);
   const AutoPlacement placement{a.t.margin, a.t.behind};
   const AutoResult r = auto_design(d, a.o, a.choose && !relayout ? &placement : nullptr, &progress, around);
-  if (!r.orientation.empty()) std::fprintf(stderr, "orientation: %s (the best of 24)\n", r.orientation.c_str());
+  if (!r.orientation.empty())
+    std::fprintf(stderr, "orientation: %s (of 24 ranked on the voxel model, confirmed: %s)\n", r.orientation.c_str(),
+                 r.orientations_confirmed.c_str());
   const std::string text = design_to_json(r.design);
   parse_design(text, out);  // what is written must read back
   write_file_atomic(out, text);
@@ -131,6 +133,14 @@ void add_auto_command(CLI::App& app, Command& chosen) {
   sub->add_option("--ratio", a->o.ratio_cap,
                   "the tallest flat print allowed, as a share of the target's height (Table 1; default 0.35)")
       ->check(between(0.05, 1));
+  sub->add_option("--confirm", a->o.confirm,
+                  "choosing the orientation: confirm the best this many with the real pipeline, keep the one that "
+                  "covers most (default 2)")
+      ->check(CLI::Range(1, 24));
+  sub->add_option("--seconds", a->o.seconds,
+                  "time budget: confirm more orientations (up to 4) while it lasts; the result then depends on the "
+                  "machine's speed (default: none, --confirm decides)")
+      ->check(non_negative());
   sub->add_option("--seed", a->o.seed, "seed of the surface samples (default 1): the same seed, the same design");
   sub->add_option("--voxel", a->o.voxel, "voxel size of the search, mm (default: the base's largest side / 150)")
       ->check(non_negative());

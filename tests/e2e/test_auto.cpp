@@ -1,10 +1,12 @@
 // popup90 auto on targets whose best layout is known by construction: a box (one component
 // carries its whole front), a box on a box set back (the front faces lie further apart than the
 // height cap allows one relief: a component on a component), the same lying on its side (the
-// orientation is chosen: at least as good as the one given). Every design auto writes passes check and verify, prints
-// as one closed manifold piece, and reproduces the front faces within the height cap.
+// orientation is chosen: at least as good as the one given), a sphere and a torus (no one relief
+// within the cap: a staircase); what auto keeps of a hand layout (--keep, add --auto). Every design auto writes passes
+// check and verify, prints as one closed manifold piece, and reproduces the front faces within the height cap.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "checks.hpp"
@@ -64,7 +66,80 @@ Outcome auto_and_render(const std::string& mesh_file, const std::string& args) {
   return {load_design(design), nlohmann::json::parse(read_text_file("out/auto.report.json")), a.out};
 }
 
+// The bound auto prints (no tree covers more of the front at the cap), as a share.
+double bound_in(const std::string& log) {
+  const size_t at = log.find("cover more than ");
+  REQUIRE(at != std::string::npos);
+  return std::stod(log.substr(at + 16)) / 100;
+}
+
+// A sphere of radius r (UV: n rings, 2n segments) and a torus (radii R, r) whose ring stands in
+// the x-z plane, its hole along y: both centred at the origin, closed, outward.
+Mesh sphere_mesh(double r, int n) {
+  Mesh m;
+  const double pi = std::acos(-1.0);
+  m.vertices.push_back({0, 0, r});
+  for (int i = 1; i < n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const double th = pi * i / n, ph = pi * j / n;
+      m.vertices.push_back({r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th)});
+    }
+  m.vertices.push_back({0, 0, -r});
+  const uint32_t last = uint32_t(m.vertices.size() - 1);
+  auto at = [&](int i, int j) { return uint32_t(1 + (i - 1) * 2 * n + (j % (2 * n))); };
+  for (int j = 0; j < 2 * n; ++j) m.triangles.push_back({0, at(1, j), at(1, j + 1)});
+  for (int i = 1; i < n - 1; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+      m.triangles.push_back({at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
+    }
+  for (int j = 0; j < 2 * n; ++j) m.triangles.push_back({last, at(n - 1, j + 1), at(n - 1, j)});
+  if (analyze(m).volume < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+Mesh torus_mesh(double R, double r, int nu, int nv) {
+  Mesh m;
+  const double pi = std::acos(-1.0);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+      m.vertices.push_back({(R + r * std::cos(v)) * std::cos(u), r * std::sin(v), (R + r * std::cos(v)) * std::sin(u)});
+    }
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const uint32_t a = uint32_t(i * nv + j), b = uint32_t(((i + 1) % nu) * nv + j);
+      const uint32_t c = uint32_t(i * nv + (j + 1) % nv), d = uint32_t(((i + 1) % nu) * nv + (j + 1) % nv);
+      m.triangles.push_back({a, b, d});
+      m.triangles.push_back({a, d, c});
+    }
+  if (analyze(m).volume < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
 }  // namespace
+
+TEST_CASE("auto: a sphere and a torus facing the front: most of the front within the cap, never past the bound") {
+  // Neither fits one relief within the cap (a sphere 40 mm across, 60 % of it in front of the
+  // wall: 24 mm deep; the cap leaves 0.35 x 40 - T = 12): a staircase of components carries it.
+  write_stl_binary("sphere.stl", sphere_mesh(20, 32));
+  const Outcome s = auto_and_render("sphere.stl", "--up z");
+  INFO(s.log);
+  const double sf = s.report["coverage"]["surface"]["front"];
+  CHECK(sf >= 0.9);
+  CHECK(double(s.report["table1"]["ratio"]) <= 0.35);
+  CHECK(s.design.components.size() >= 2);
+  CHECK(bound_in(s.log) >= sf - 0.01);
+  CHECK(bound_in(s.log) < 1.0);  // the sphere's top and bottom recede faster than a cap-deep staircase
+  write_stl_binary("torus.stl", torus_mesh(20, 7, 64, 24));
+  const Outcome t = auto_and_render("torus.stl", "--up z");
+  INFO(t.log);
+  const double tf = t.report["coverage"]["surface"]["front"];
+  CHECK(tf >= 0.9);
+  CHECK(double(t.report["table1"]["ratio"]) <= 0.35);
+  CHECK(bound_in(t.log) >= tf - 0.01);
+}
 
 TEST_CASE("auto: a box against the wall is carried whole by one component") {
   write_stl_binary("box.stl", prism_x({{0, 0}, {-25, 0}, {-25, 30}, {0, 30}}, 0, 40));
@@ -73,6 +148,7 @@ TEST_CASE("auto: a box against the wall is carried whole by one component") {
   const double front = o.report["coverage"]["surface"]["front"], ratio = o.report["table1"]["ratio"];
   CHECK(front >= 0.97);
   CHECK(ratio <= 0.35);
+  CHECK(bound_in(o.log) >= 0.99);  // one riser behind its front face carries all of it
 }
 
 TEST_CASE("auto: a box on a box set back needs a component standing on one") {

@@ -43,8 +43,12 @@ std::vector<Box3> octants_clear(Build& b, const csg::PatchSolid& s, size_t piece
                                 const std::vector<size_t>& kept, const Box3& box, double drift) {
   const std::vector<size_t> self{island};
   std::vector<Box3> cells;
+  // An island that touches the hinged part along a face, not at an edge or a point, would take
+  // up to 8^6 cells: past a budget it is left (and said), as when no cell is clear.
+  constexpr int kBudget = 1500;
+  int asked = 0;
   std::function<void(const Box3&, int)> clear = [&](const Box3& c, int depth) {
-    if (!b.geo->pieces_meet(b.prog, s.body, self, c)) return;
+    if (++asked > kBudget || !b.geo->pieces_meet(b.prog, s.body, self, c)) return;
     if (depth == 0 || !b.geo->pieces_meet(b.prog, s.body, kept, c)) return cells.push_back(c);
     const Vec3 mid = snap(0.5 * (c.min + c.max));
     for (int o = 0; o < 8; ++o)
@@ -61,7 +65,7 @@ std::vector<Box3> octants_clear(Build& b, const csg::PatchSolid& s, size_t piece
   std::vector<NodeP> trial{s.body};
   for (const Box3& c : cells)
     trial.push_back(csg::box_node({c.min.x, c.max.x, c.min.y, c.max.y, c.min.z, c.max.z}, kBesideWhy));
-  if (cells.empty() || b.geo->pieces(b.prog, csg::subtract(trial)).size() != pieces - 1) return {};
+  if (asked > kBudget || cells.empty() || b.geo->pieces(b.prog, csg::subtract(trial)).size() != pieces - 1) return {};
   return cells;
 }
 

@@ -343,14 +343,23 @@ class ColumnIndex {
         lx = std::min(lx, m.vertices[v].x), hx = std::max(hx, m.vertices[v].x);
         ly = std::min(ly, m.vertices[v].y), hy = std::max(hy, m.vertices[v].y);
       }
-      const auto clampi = [](double v, size_t n) { return static_cast<size_t>(std::clamp(v, 0.0, double(n - 1))); };
-      for (size_t ix = clampi(std::floor((lx - x0) / h), nx); ix <= clampi(std::floor((hx - x0) / h), nx); ++ix)
-        for (size_t iy = clampi(std::floor((ly - y0) / h), ny); iy <= clampi(std::floor((hy - y0) / h), ny); ++iy)
-          cells_[ix * ny + iy].push_back(i);
+      for (size_t ix = cell(lx, x0, nx); ix <= cell(hx, x0, nx); ++ix)
+        for (size_t iy = cell(ly, y0, ny); iy <= cell(hy, y0, ny); ++iy) cells_[ix * ny + iy].push_back(i);
     }
   }
   std::vector<std::pair<double, double>> column(size_t ix, size_t iy) const {
-    const double x = x0_ + (ix + 0.5) * h_, y = y0_ + (iy + 0.5) * h_;
+    return at(x0_ + (ix + 0.5) * h_, y0_ + (iy + 0.5) * h_, ix, iy);
+  }
+  // Any line: its cell holds every triangle whose extent contains (x, y) (the same floor).
+  std::vector<std::pair<double, double>> at(double x, double y) const {
+    return at(x, y, cell(x, x0_, nx_), cell(y, y0_, ny_));
+  }
+
+ private:
+  size_t cell(double v, double v0, size_t n) const {
+    return static_cast<size_t>(std::clamp(std::floor((v - v0) / h_), 0.0, double(n - 1)));
+  }
+  std::vector<std::pair<double, double>> at(double x, double y, size_t ix, size_t iy) const {
     std::vector<std::pair<double, int>> hits;
     double z;
     int side;
@@ -359,7 +368,6 @@ class ColumnIndex {
     return intervals_of(hits);
   }
 
- private:
   const Mesh& m_;
   double x0_, y0_, h_;
   size_t nx_, ny_;
@@ -468,6 +476,22 @@ OverlapVolumes overlap_volumes(const std::vector<const Mesh*>& a, const Mesh& b,
   r.a *= h * h, r.b *= h * h, r.both *= h * h;
   return r;
 }
+
+struct ZRays::Index {
+  ColumnIndex columns;
+};
+
+ZRays::ZRays(const Mesh& m) {
+  Box3 b{Vec3(1e300), Vec3(-1e300)};
+  for (const auto& v : m.vertices) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
+  const double w = std::max(b.max.x - b.min.x, 1e-9), d = std::max(b.max.y - b.min.y, 1e-9);
+  // About four triangles' extents per cell.
+  const double h = std::max(std::sqrt(w * d / std::max<size_t>(1, m.triangles.size()) * 4), 1e-6);
+  const size_t nx = std::min<size_t>(4096, size_t(w / h) + 1), ny = std::min<size_t>(4096, size_t(d / h) + 1);
+  index_ = std::make_shared<const Index>(Index{ColumnIndex(m, b.min.x, b.min.y, std::max(w / nx, d / ny), nx, ny)});
+}
+
+std::vector<std::pair<double, double>> ZRays::at(double x, double y) const { return index_->columns.at(x, y); }
 
 std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y) {
   std::vector<std::pair<double, int>> hits;

@@ -159,7 +159,8 @@ class SocketSearch {
   struct Cand {
     double value;
     int jH, kV, relief;
-    int b;  // kV's index in ks_
+    int b;             // kV's index in ks_
+    bool held = true;  // its hinges meet the target (else its patches keep their rectangles)
   };
   Seg& at(int s, int e) { return seg_[size_t(s) * (n_ + 1) + e]; }
 
@@ -170,9 +171,10 @@ class SocketSearch {
     return l;
   }
 
-  // Segments [s, e) for e up to e_end: the corners whose hinges meet the target along at least
-  // `contact` cells and whose reliefs are no deeper than allowed, with their values: the best one
-  // to `best`, and all of those of [s, e_end) into `all` (when given).
+  // Segments [s, e) for e up to e_end: the corners whose reliefs are no deeper than allowed and
+  // whose hinges meet the target along at least `contact` cells (on the base fold, also those that
+  // miss it: `held` false), with their values: the best one to `best`, and all of those of
+  // [s, e_end) into `all` (when given).
   template <class F>
   void scan(int s, int e_end, std::vector<Cand>* all, F&& best) {
     const size_t nc = size_t(nJ_) * nK_;
@@ -191,17 +193,18 @@ class SocketSearch {
       const double loss = loss_of(sk_.i0 + s - L_.gap / 2, sk_.i0 + e + L_.gap / 2);
       Cand top{-1e300, 0, 0, 0, 0};
       for (int a = 0; a < nJ_; ++a) {
-        if (wall[a] < L_.contact) continue;
+        const bool wall_held = wall[a] >= L_.contact;
         const int jH = js_[a];
         for (int b = 0; b < nK_; ++b) {
           const size_t q = size_t(a) * nK_ + b;
-          if (foot[b] < L_.contact || convex[q] < L_.contact) continue;
+          const bool held = wall_held && foot[b] >= L_.contact && convex[q] >= L_.contact;
+          if (!held && !loose_) continue;
           const int kV = ks_[b];
           const int dv = std::max(0, MF[a] + 1 - kV), dh = std::max(0, MT[b] + 1 - jH);
           if (dv > L_.deepest || (dh > L_.deepest && !nests())) continue;
           // Components on its H fold stay clear of its ends: there its H relief must keep the cap.
           if (dh > L_.deepest && (end_over(s, b, jH) || end_over(e - 1, b, jH))) continue;
-          const Cand cd{acc[q] - loss, jH, kV, std::max(dv, std::min(dh, L_.deepest)), b};
+          const Cand cd{acc[q] - loss, jH, kV, std::max(dv, std::min(dh, L_.deepest)), b, held};
           if (all && e == e_end) all->push_back(cd);
           if (cd.value > top.value) top = cd;
         }
@@ -289,7 +292,7 @@ class SocketSearch {
       // Too deep an H relief with no search left for what would stand on it: the next corner.
       if (any && (!nests() || nested_tries >= kNestedTries)) continue;
       ++tried;
-      if (!trims_whole(s, e, cd.jH, cd.kV)) {
+      if (!cd.held || !trims_whole(s, e, cd.jH, cd.kV)) {
         if (!any && !untrimmed) untrimmed = &cd;
         continue;
       }
@@ -321,12 +324,11 @@ class SocketSearch {
       out = {value, cd.jH, cd.kV, relief, true, std::make_shared<const std::vector<Pick>>(kids)};
       break;
     }
-    // None trims whole: a patch that keeps its rectangle (the builder's fallback, said in the
-    // report) still carries its relief; it counts for half.
+    // None trims whole (or its hinges miss the target): patches that keep their rectangles.
     if (out.value <= -1e299 && untrimmed) {
       int relief = untrimmed->relief;
       for (int c = s; c < e; ++c) relief = std::max(relief, mt_[size_t(c) * nK_ + untrimmed->b] + 1 - untrimmed->jH);
-      out = {untrimmed->value / 2, untrimmed->jH, untrimmed->kV, relief, true, nullptr};
+      out = {untrimmed->value * kUntrimmed, untrimmed->jH, untrimmed->kV, relief, true, nullptr};
     }
     return out;
   }
@@ -390,7 +392,14 @@ class SocketSearch {
   int measures_ = 0;
   static constexpr int kMeasures = 300;    // segments measured per socket before only those count
   static constexpr int kNestedTries = 12;  // corners of a segment tried with components on them
+  // A segment whose patches keep their rectangles (the builder's fallback, said in the report)
+  // still carries its reliefs; a little less than one trimmed to the target, so that one wins
+  // where both cover about as much.
+  static constexpr double kUntrimmed = 0.8;
   bool only_measured_ = false;
+  // On the base fold a component whose hinges miss the target is still one (its patches keep
+  // their rectangles, said in the report); on a component's fold the pipeline drops it.
+  bool loose_ = sk_.parent == 0;
 };
 
 double round_mm(double v) { return std::round(v * 100) / 100; }
@@ -409,7 +418,9 @@ Proposal search(const Model& m, const Design& d, const Options& o, const Around&
   L.margin = int(std::ceil((p.g + p.nozzle + 0.2) / h));
   L.contact = int(std::ceil((p.nozzle + 1.0) / h));
   L.slab = std::max(1, int(std::ceil(p.T / h)));
-  L.deepest = int(std::floor((o.ratio_cap * target_height - p.T - 0.5) / h)) - 1;
+  // The print is T + the deepest relief tall; a little to spare for the voxels' rounding (the
+  // pipeline measures the print and asks again with a lower cap if it is taller).
+  L.deepest = int(std::floor((o.ratio_cap * target_height - p.T - 0.2) / h));
   Proposal out;
   out.voxel = h, out.target_height = target_height, out.front_samples = size_t(m.weight);
   if (L.deepest < 1 || m.weight <= 0) return out;
@@ -475,6 +486,7 @@ Proposal search(const Model& m, const Design& d, const Options& o, const Around&
   root.jf = 0, root.kw = 0;
   root.jmax = int(std::floor((d.base.height - p.T - 0.5) / h));
   root.kmax = int(std::floor((d.base.depth - p.T - 0.5) / h));
+  root.corners = o.corners;
   root.levels = around.fold ? (around.fold->component == 0 ? around.fold_levels : 0) : o.levels;
   todo.push_back({root, nullptr, FoldKind::base});
   int next_id = 1;

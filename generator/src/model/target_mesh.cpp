@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -558,11 +559,42 @@ SM read_mesh(const Design& d, TargetInfo& inf) {
   return sm;
 }
 
-Mesh read_target(const Design& d, TargetInfo* info) {
-  TargetInfo local;
-  TargetInfo& inf = info ? *info : local;
-  SM sm = read_mesh(d, inf);
+// The mesh as read and repaired, before it is placed: what it is depends on the file, the scale
+// (the repairs' tolerances) and whether to repair, not on the placement, so one process reads
+// and repairs a file once (auto places it 24 ways; a wrap of a dirty mesh takes seconds).
+SM repaired_mesh(const Design& d, TargetInfo& inf) {
+  struct Cached {
+    std::string key;
+    SM sm;
+    TargetInfo inf;
+  };
+  static Cached cache;
+  static std::mutex m;  // for a library user on threads
   const Target& t = *d.target;
+  std::string key;
+  {
+    // The file's content, not its name and time: a test may write another mesh of the same size
+    // in the same clock tick.
+    const std::string path = target_path(d);
+    std::error_code ec;
+    // Only a regular file is read here (a FIFO or a device is refused by read_mesh, unread).
+    const bool regular = fs::is_regular_file(path, ec) && file_problem(path).empty();
+    std::ifstream in;
+    if (regular) in.open(path, std::ios::binary);
+    std::ostringstream bytes;
+    if (regular) bytes << in.rdbuf();
+    if (regular && in)
+      key = path + "|" + std::to_string(std::hash<std::string>{}(bytes.str())) + "|" +
+            std::to_string(bytes.str().size()) + "|" + fmt_len(t.scale) + "|" + (t.repair ? "1" : "0");
+  }
+  {
+    const std::lock_guard<std::mutex> lock(m);
+    if (!key.empty() && key == cache.key) {
+      inf = cache.inf;
+      return cache.sm;
+    }
+  }
+  SM sm = read_mesh(d, inf);
   const std::string where = d.source_path + ": target.file: " + inf.path;
   if (!CGAL::is_triangle_mesh(sm)) {
     PMP::triangulate_faces(sm);
@@ -624,7 +656,19 @@ Mesh read_target(const Design& d, TargetInfo* info) {
     PMP::reverse_face_orientations(sm);
     inf.repairs.push_back("reversed the face orientation (it was inside out)");
   }
+  if (!key.empty()) {
+    const std::lock_guard<std::mutex> lock(m);
+    cache = {key, sm, inf};
+  }
+  return sm;
+}
 
+Mesh read_target(const Design& d, TargetInfo* info) {
+  TargetInfo local;
+  TargetInfo& inf = info ? *info : local;
+  const SM sm = repaired_mesh(d, inf);
+  const Target& t = *d.target;
+  const std::string where = d.source_path + ": target.file: " + inf.path;
   // Place (SPEC §7): orient (rotate, up), scale, translate.
   const Orientation orient(t, sm);
   Mesh m;

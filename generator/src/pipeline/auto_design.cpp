@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
+#include <optional>
 
 #include "popup90/base/error.hpp"
+#include "popup90/base/parallel.hpp"
 #include "popup90/model/constraints.hpp"
 #include "popup90/model/design_edit.hpp"
 #include "popup90/model/target_mesh.hpp"
@@ -13,6 +16,10 @@
 namespace popup90 {
 
 namespace {
+
+// A confirmed layout covering this much of the front is not worth confirming another orientation
+// for (the next could add at most 1 - kEnough).
+constexpr double kEnough = 0.98;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -86,8 +93,13 @@ std::vector<int> ids_in(const std::string& text, const std::vector<layout::Plann
 // The orientations whose layouts cover most, best first (the first of equals first), each with
 // its design (the base fitted to it): the target read once (repaired, scaled) and placed each way
 // as load_target would, all scored on a coarse model, the best four again at the search's own.
-std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d, const layout::Options& o,
-                                                                const AutoPlacement& a, Progress& pr) {
+struct Ranked {
+  Orientation q;
+  Design d;
+  layout::Proposal proposal;  // at the search's own resolution, with its bound
+};
+std::vector<Ranked> ranked_orientations(const Design& d, const layout::Options& o, const AutoPlacement& a,
+                                        Progress& pr) {
   Design raw = d;
   raw.target->up = "z", raw.target->rotate = {0, 0, 0}, raw.target->translate = {0, 0, 0};
   const Mesh m0 = read_target(raw);
@@ -97,6 +109,7 @@ std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d,
   ranking.bound = false;  // only the chosen one's
   layout::Options coarse = ranking;
   coarse.samples = std::min<size_t>(o.samples, 10000);
+  coarse.corners = std::min(o.corners, 1000.0);
   const Vec3 e = b0.max - b0.min;
   // Half the search's resolution (auto_layout.hpp: the base's largest side / 150, at least 0.5 mm).
   coarse.voxel = std::max(1.0, std::max({e.x, e.y, e.z}) / 75);
@@ -117,24 +130,28 @@ std::vector<std::pair<Orientation, Design>> ranked_orientations(const Design& d,
   };
   // Coarse first; the best few again at the search's own resolution (a coarse model's hinges
   // meet the target more easily).
-  std::vector<std::pair<double, size_t>> coarse_front;
-  for (size_t n = 0; n < all.size(); ++n) {
-    pr.status("choosing the orientation: " + all[n].str(), n, all.size() + 4);
-    const Way w = place(all[n]);
-    coarse_front.emplace_back(-layout::propose(w.d, w.placed, coarse).front, n);
-  }
+  // On both cores: the proposals share nothing but the read mesh.
+  std::vector<std::pair<double, size_t>> coarse_front(all.size());
+  parallel_for(
+      all.size(),
+      [&](size_t n) {
+        const Way w = place(all[n]);
+        coarse_front[n] = {-layout::propose(w.d, w.placed, coarse).front, n};
+      },
+      [&](size_t done) { pr.status("choosing the orientation (voxel model)", done, all.size() + 4); });
   std::stable_sort(coarse_front.begin(), coarse_front.end());
-  std::vector<std::pair<double, size_t>> fine;
-  for (size_t k = 0; k < std::min<size_t>(4, coarse_front.size()); ++k) {
-    const size_t n = coarse_front[k].second;
-    pr.status("choosing the orientation: " + all[n].str() + " (finer)", all.size() + k, all.size() + 4);
-    const Way w = place(all[n]);
-    fine.emplace_back(-layout::propose(w.d, w.placed, ranking).front, n);
-  }
-  std::stable_sort(fine.begin(), fine.end());
-  std::vector<std::pair<Orientation, Design>> out;
-  for (const auto& [score, n] : fine) out.emplace_back(all[n], place(all[n]).d);
-  return out;
+  std::vector<Ranked> fine(std::min<size_t>(4, coarse_front.size()));
+  parallel_for(
+      fine.size(),
+      [&](size_t k) {
+        const size_t n = coarse_front[k].second;
+        const Way w = place(all[n]);
+        fine[k] = {all[n], w.d, layout::propose(w.d, w.placed, o)};
+      },
+      [&](size_t done) { pr.status("choosing the orientation (finer)", all.size() + done, all.size() + 4); });
+  std::stable_sort(fine.begin(), fine.end(),
+                   [](const Ranked& a, const Ranked& b) { return a.proposal.front > b.proposal.front; });
+  return fine;
 }
 
 }  // namespace
@@ -158,7 +175,9 @@ std::vector<Orientation> orientations() {
 namespace {
 
 // The layout of one placement: proposed, then confirmed (see auto_design.hpp).
-AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& around, Progress& pr) {
+// `proposal`: the search's, when the ranking of orientations made it already.
+AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& around, Progress& pr,
+                   const layout::Proposal* proposal = nullptr) {
   AutoResult r;
   const auto t0 = std::chrono::steady_clock::now();
   TargetCache targets;
@@ -166,7 +185,7 @@ AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& aro
   pr.status("reading the target");
   const Prepared empty = prepare(d, nullptr, Upto::checks, &targets);
   pr.status("searching a layout (voxel model)");
-  r.proposal = layout::propose(d, *empty.target, o, around);
+  r.proposal = proposal ? *proposal : layout::propose(d, *empty.target, o, around);
   r.search_seconds = seconds_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<layout::Planned> tree = r.proposal.components;
@@ -181,6 +200,8 @@ AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& aro
     const Box3 b = analyze(as_stored(k.engine->print(k.program))).bbox;
     cap = std::max(cap, (b.max.z - b.min.z) / r.target_height);
   }
+  int asked_again = 0;  // searches under a lower cap
+  double search_cap = o.ratio_cap;
   for (;;) {
     d.components = components_of(tree);
     const Kinematics k(d);
@@ -199,34 +220,49 @@ AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& aro
     r.confirmations++;
     pr.status("confirming " + std::to_string(tree.size()) + " components (build, fold check, print)",
               size_t(r.confirmations), 0);
-    Prepared p = prepare(d, nullptr, Upto::program, &targets);
-    const Mesh print = as_stored(p.engine->print(p.program));
-    const Printability pa = check_printability(p.kin, p.design.print, print);
-    const FoldCheck fc = fold_check(p);
-    const MeshReport mr = analyze(print);
-    const double height = mr.bbox.max.z - mr.bbox.min.z;
+    // A build the engine refuses (a boolean it cannot make manifold) is a problem of this tree,
+    // like the others: the leaf that adds least goes.
+    std::optional<Prepared> prepared;
+    Printability pa;
+    FoldCheck fc;
+    double height = 0;
+    std::string failed;
+    try {
+      prepared.emplace(prepare(d, nullptr, Upto::program, &targets));
+      const Mesh print = as_stored(prepared->engine->print(prepared->program));
+      pa = check_printability(prepared->kin, prepared->design.print, print);
+      fc = fold_check(*prepared);
+      const MeshReport mr = analyze(print);
+      height = mr.bbox.max.z - mr.bbox.min.z;
+    } catch (const Error& e) {
+      failed = e.what();
+    }
     std::string problem;
     std::vector<int> named;
-    if (!fc.ok()) {
+    bool too_tall = false;
+    if (!failed.empty()) {
+      problem = "the build fails: " + failed;
+    } else if (!fc.ok()) {
       const FoldContact& c = fc.interferences.front();
       problem = "fold check: " + c.a + " meets " + c.b;
       named = ids_in(c.a + " " + c.b, tree);
     } else if (!pa.ok()) {
       problem = "printability: " + pa.problems.front();
       named = ids_in(pa.problems.front(), tree);
-    } else if (const auto fb = std::find_if(p.notes.patches.begin(), p.notes.patches.end(),
+    } else if (const auto fb = std::find_if(prepared->notes.patches.begin(), prepared->notes.patches.end(),
                                             [&](const auto& kv) {
                                               return kv.second.shape == PatchNotes::Shape::fallback &&
                                                      is_leaf(tree, kv.first.component) &&
                                                      !is_kept(tree, kv.first.component) &&
                                                      parent_of(tree, kv.first.component) != 0;
                                             });
-               fb != p.notes.patches.end()) {
+               fb != prepared->notes.patches.end()) {
       // A leaf standing on another that the target would not trim keeps its rectangle, sticking
       // out of the model: not worth its place (a root's or a parent's is kept, and said).
       problem = std::string(to_string(fb->first.kind)) + " patch keeps its rectangle: " + fb->second.why;
       named = {fb->first.component};
     } else if (r.target_height > 0 && height / r.target_height > cap + 1e-9) {
+      too_tall = true;
       problem = "the print would be " + fmt_len(height) + " mm tall (ratio " + fmt_len(height / r.target_height) +
                 " > " + fmt_len(cap) + ")";
       // The deepest relief first.
@@ -236,6 +272,22 @@ AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& aro
         if (is_leaf(tree, q.c.id) && !q.kept && q.relief > deepest) deepest = q.relief, id = q.c.id;
       if (id) named = {id};
     }
+    if (!problem.empty() && too_tall && asked_again < 2 && r.target_height > 0) {
+      // The voxels' rounding: the search again under a cap lowered by the excess.
+      layout::Options lower = o;
+      lower.ratio_cap = std::max(0.01, search_cap - (height / r.target_height - cap) - 0.005);
+      search_cap = lower.ratio_cap;
+      lower.bound = false;
+      ++asked_again;
+      pr.status("searching again under a lower cap (the print was " + fmt_len(height) + " mm tall)");
+      const double bound = r.proposal.bound;
+      r.proposal = layout::propose(d, *empty.target, lower, around);
+      r.proposal.bound = bound;
+      tree = r.proposal.components;
+      r.dropped.push_back("the layout of the cap " + fmt_len(o.ratio_cap) + ": " + problem + "; searched again under " +
+                          fmt_len(lower.ratio_cap));
+      continue;
+    }
     if (problem.empty()) {
       r.design = d;
       r.added = int(std::count_if(tree.begin(), tree.end(), [](const layout::Planned& q) { return !q.kept; }));
@@ -244,6 +296,7 @@ AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& aro
         if (!q.kept) r.added_ids.push_back(q.c.id);
       r.kept = int(tree.size()) - r.added;
       pr.status("measuring the surface coverage");
+      const Prepared& p = *prepared;
       const std::vector<Mesh> bodies = posed_bodies(p, 90);
       std::vector<const Mesh*> parts;
       for (const auto& m : bodies) parts.push_back(&m);
@@ -286,28 +339,52 @@ AutoResult auto_design(Design d, const layout::Options& o, const AutoPlacement* 
     pr.finish();
     return r;
   }
-  // The best orientation whose layout the pipeline confirms with a component at least (the
-  // next one when every component of the best was dropped); else the best one's bare base.
+  // The ranking's best few confirmed by the pipeline (its voxel model only estimates what the
+  // builder keeps); the one that covers most wins (fewer components at equal coverage, then the
+  // ranking's order).
   const auto t0 = std::chrono::steady_clock::now();
-  const auto ranked = ranked_orientations(d, o, *choose, pr);
+  const std::vector<Ranked> ranked = ranked_orientations(d, o, *choose, pr);
   const double ranking = seconds_since(t0);
-  AutoResult first;
-  for (size_t k = 0; k < std::min<size_t>(3, ranked.size()); ++k) {
-    AutoResult r = lay_out(ranked[k].second, o, around, pr);
-    r.orientation = ranked[k].first.str();
-    r.search_seconds += ranking;
-    if (k == 0) {
-      first = r;
-    } else {
-      r.dropped.insert(r.dropped.begin(), "orientation " + first.orientation + ": every component");
+  const size_t most = std::min(ranked.size(), size_t(o.seconds > 0 ? std::max(4, o.confirm) : std::max(1, o.confirm)));
+  // One after the other: the exact kernel's handles are not safe to use on two threads at once
+  // (a crash in CGAL::Handle::decref when tried).
+  AutoResult best;
+  bool have = false;
+  std::string tried;
+  const auto t1 = std::chrono::steady_clock::now();
+  int runs = 0;
+  std::exception_ptr first_error;
+  // Past `most` only while nothing confirmed has a component (every one dropped, or the builds
+  // failed): the next orientations of the ranking, up to the four it scored finely.
+  for (size_t k = 0; k < ranked.size(); ++k) {
+    if (k >= most && have && !best.design.components.empty()) break;
+    if (k > 0 && o.seconds > 0 && seconds_since(t0) > o.seconds) break;
+    if (k > 0 && best.surface.front_ratio() >= kEnough && !best.design.components.empty()) break;
+    AutoResult r;
+    try {
+      r = lay_out(ranked[k].d, o, around, pr, &ranked[k].proposal);
+    } catch (const Error&) {
+      if (!first_error) first_error = std::current_exception();
+      tried += (k ? ", " : "") + ranked[k].q.str() + " failed";
+      continue;
     }
-    if (!r.design.components.empty()) {
-      pr.finish();
-      return r;
-    }
+    r.orientation = ranked[k].q.str();
+    runs += r.confirmations;
+    const auto better = [&](const AutoResult& a, const AutoResult& b) {
+      const double fa = a.surface.front_ratio(), fb = b.surface.front_ratio();
+      if (std::abs(fa - fb) > 0.002) return fa > fb;
+      return a.design.components.size() < b.design.components.size();
+    };
+    tried += (k ? ", " : "") + ranked[k].q.str() + " " + fmt_len(100 * r.surface.front_ratio()) + " %";
+    if (!have || better(r, best)) best = std::move(r), have = true;
   }
+  if (!have && first_error) std::rethrow_exception(first_error);
+  best.confirm_seconds = seconds_since(t1);
+  best.confirmations = runs;
+  best.search_seconds = ranking;
+  best.orientations_confirmed = tried;
   pr.finish();
-  return first;
+  return best;
 }
 
 }  // namespace popup90

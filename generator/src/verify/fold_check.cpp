@@ -8,6 +8,8 @@
 #include <limits>
 #include <optional>
 
+#include "popup90/base/parallel.hpp"
+
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -69,6 +71,7 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
       }
     }
     b.tree = std::make_unique<Tree>(b.tris.begin(), b.tris.end());
+    b.tree->build();  // now: the steps below query it from both cores
     b.tree->accelerate_distance_queries();
     bodies.push_back(std::move(b));
   }
@@ -209,12 +212,23 @@ FoldCheck check_fold(const Kinematics& k, const PrintParams& p, const std::vecto
     size_t i = 0, j = 0;
     int step = -1;
   } best;
+  // Every pair at every step, on both cores (the trees are built and only read; the inexact
+  // kernel keeps no shared state); then taken in order, as one after the other would.
+  const size_t nb = bodies.size();
+  std::vector<std::vector<std::optional<Meet>>> met(steps, std::vector<std::optional<Meet>>(nb * nb));
+  parallel_for(
+      size_t(steps),
+      [&](size_t s) {
+        const auto ps = poses_at(thetas[s]);
+        for (size_t i = 0; i < nb; ++i)
+          for (size_t j = i + 1; j < nb; ++j) met[s][i * nb + j] = measure(i, j, ps);
+      },
+      [](size_t) {});
   for (int s = 0; s < steps; ++s) {
-    const auto ps = poses_at(thetas[s]);
     out.poses++;
     for (size_t i = 0; i < bodies.size(); ++i)
       for (size_t j = i + 1; j < bodies.size(); ++j) {
-        const auto m = measure(i, j, ps);
+        const auto& m = met[s][i * nb + j];
         if (!m) continue;
         if (!out.measured || m->clearance < out.closest.clearance) {
           out.closest = contact_of(i, j, thetas[s], *m);

@@ -24,8 +24,9 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
   // web, T_f thick at the top of the print; runs of web are the hinge pieces. Just past the web on
   // both sides there must be body, thicker than the web: a web beside nothing is a flap.
   const double step = 0.05, tol = 1e-3;
+  const ZRays rays(print);
   auto body_at = [&](double x, double y) {
-    for (auto [z0, z1] : z_intervals(print, x, y))
+    for (auto [z0, z1] : rays.at(x, y))
       if (z0 < p.T - p.T_f - 0.02) return true;
     return false;
   };
@@ -50,7 +51,7 @@ Printability check_printability(const Kinematics& k, const PrintParams& p, const
       const int n = static_cast<int>(std::floor((piece.x1 - piece.x0) / step));
       for (int i = 0; i <= n && !bad; ++i) {
         const double x = std::min(piece.x0 + (i + 0.5) * step, piece.x1 - 1e-6);
-        const auto iv = z_intervals(print, x, g.y);
+        const auto iv = rays.at(x, g.y);
         bool web = false;
         if (iv.size() == 1 && std::abs(iv[0].second - p.T) < tol &&
             std::abs(iv[0].second - iv[0].first - p.T_f) < tol) {

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -50,6 +51,17 @@ std::vector<Mesh> split_components(const Mesh& m);
 // Material intervals [z0, z1] along the vertical line through (x, y), by the crossing direction
 // of each face (so duplicated faces of a non-manifold mesh count once).
 std::vector<std::pair<double, double>> z_intervals(const Mesh& m, double x, double y);
+// The same for many lines through one mesh (printability's thousands along the hinges): the
+// triangles binned by their extent once. `m` must outlive it.
+class ZRays {
+ public:
+  explicit ZRays(const Mesh& m);
+  std::vector<std::pair<double, double>> at(double x, double y) const;
+
+ private:
+  struct Index;
+  std::shared_ptr<const Index> index_;
+};
 
 // Voxel comparison at resolution h (voxel centres inside each solid by vertical rays):
 // intersection over union of the two solids, and the voxel counts.

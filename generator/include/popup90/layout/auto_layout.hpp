@@ -22,9 +22,12 @@ struct Options {
   double ratio_cap = 0.35;  // flat print height / target height (Table 1)
   double voxel = 0;         // mm; 0: the base's largest side / 150, at least 0.5
   size_t samples = 50000;   // surface samples (SPEC §7)
+  double corners = 3000;    // about as many candidate corners per fold (fewer: faster, coarser)
   uint64_t seed = 1;
-  int levels = 3;     // root components, then components on their H folds, and so on
-  bool bound = true;  // compute Proposal::bound
+  int levels = 3;      // root components, then components on their H folds, and so on
+  bool bound = true;   // compute Proposal::bound
+  int confirm = 2;     // auto choosing the orientation: the best this many confirmed by the pipeline
+  double seconds = 0;  // > 0: confirm up to 4 while the time lasts (the result depends on the machine)
 };
 
 // One component of a proposal, with what the model expects of it.

@@ -24,9 +24,10 @@ struct AutoResult {
   int fallbacks = 0;    // patches that kept their rectangle (the target would not trim them)
   FoldContact closest;  // the fold check's smallest clearance
   double search_seconds = 0, confirm_seconds = 0;
-  int confirmations = 0;    // pipeline runs
-  std::string orientation;  // what was chosen ("": as the design placed it)
-  int kept = 0, added = 0;  // components kept (Around) and new ones
+  int confirmations = 0;               // pipeline runs
+  std::string orientation;             // what was chosen ("": as the design placed it)
+  std::string orientations_confirmed;  // the ones the pipeline tried, with their front coverage
+  int kept = 0, added = 0;             // components kept (Around) and new ones
   std::vector<int> added_ids;
   double ratio() const { return target_height > 0 ? print_height / target_height : 0; }
 };
