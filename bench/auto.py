@@ -62,7 +62,7 @@ def authors_rows():
     subprocess.run([POPUP, "import-layout", layout, "--base", "100,73.483635,44.757919", "--scale", "10", "--up", "y",
                     "--target", mesh, "-o", theirs, "--force"], check=True, capture_output=True)
     a = figures(theirs, "authors")
-    rows = [("the authors' layout, their mesh", a, 0.0)]
+    rows = [("the authors' layout, their mesh", a, None)]
     for label, src, args in [("auto, their mesh", mesh, ["--scale", "10"]),
                              ("auto, npm's bunny", os.path.join(ROOT, "examples", "bunny", "bunny.off"),
                               ["--size", "90"])]:
@@ -75,7 +75,7 @@ def authors_rows():
              "| layout | components | front coverage | ratio | seconds | verify |", "|---|---|---|---|---|---|"]
     for label, x, sec in rows:
         lines.append(f"| {label} | {x['components']} | {x['front']:.3f} | {x['ratio']:.3f} | "
-                     f"{sec:.1f} | {x['verify']}, {x['render']} |")
+                     f"{'-' if sec is None else f'{sec:.1f}'} | {x['verify']}, {x['render']} |")
     return lines
 
 
@@ -106,6 +106,10 @@ def main():
                        if l.startswith("orientation: ")), "")
         rect = next((int(l.split(", ")[-1].split(" patches kept")[0]) for l in p.stderr.splitlines()
                      if "patches kept their rectangle" in l), 0)
+        def seconds_of(word):
+            return next((float(l.split(word + " ")[1].split(" s")[0]) for l in p.stderr.splitlines()
+                         if l.strip().startswith("search")), float("nan"))
+        search_s, confirm_s = seconds_of("search"), seconds_of("confirmation")
         bound = next((float(l.split("cover more than ")[1].split(" %")[0]) / 100 for l in p.stderr.splitlines()
                       if "cover more than " in l), float("nan"))
         rows.append((name, path, dict(front=rep["coverage"]["surface"]["front"] if rep else float("nan"),
@@ -114,25 +118,29 @@ def main():
                                       components=len(d["components"]), seconds=seconds,
                                       verify="clean" if v.returncode == 0 else "NOT clean",
                                       render="one closed manifold piece" if r.returncode == 0 else "failed",
-                                      orientation=orient, bound=bound, rect=rect), ""))
+                                      orientation=orient, bound=bound, rect=rect,
+                                      search=search_s, confirm=confirm_s), ""))
         print(name, rows[-1][2], file=sys.stderr)
     fronts = [x[2]["front"] for x in rows if x[2]]
     lines = ["# popup90 auto: automatic layout over real meshes (issue 16)", "",
              f"Machine: {os.cpu_count()} cores; {platform.platform()}. Command: `python3 bench/auto.py --ratio {a.ratio}`",
              "(each mesh `popup90 auto MESH --size 90`, orientation chosen by auto; seconds: the whole command, reading",
-             "and repairing the mesh included; then `popup90 verify` and a native render, whose report gives the figures).",
+             "and repairing the mesh included, and of it the search (voxel model, orientations) and the confirmation",
+             "(the real pipeline: build, fold check, printability); then `popup90 verify` and a native render, whose",
+             "report gives the figures).",
              "The bound is the per-slab optimal staircase at the ratio cap (autolayout-notes 4.9,",
              "generator/src/layout/staircase_bound.cpp): no tree whose reliefs keep the cap covers more of the front.",
              "", "Rectangles: patches the target would not trim (their hinges miss it, or trimming would split",
              "them), kept whole as the builder's fallback and said in the report.",
-             "", "| mesh | triangles | orientation chosen | components | rectangles | front coverage | bound | all surface | ratio | seconds | verify |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "", "| mesh | triangles | orientation chosen | components | rectangles | front coverage | bound | all surface | ratio | seconds | search + confirmation | verify |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, path, x, err in rows:
         if not x:
-            lines.append(f"| {name} | {triangles(path)} | - | - | - | - | - | - | - | - | auto failed: {err} |")
+            lines.append(f"| {name} | {triangles(path)} | - | - | - | - | - | - | - | - | - | auto failed: {err} |")
             continue
         lines.append(f"| {name} | {triangles(path)} | {x['orientation']} | {x['components']} | {x['rect']} | {x['front']:.3f} | "
-                     f"{x['bound']:.3f} | {x['all']:.3f} | {x['ratio']:.3f} | {x['seconds']:.1f} | {x['verify']}, {x['render']} |")
+                     f"{x['bound']:.3f} | {x['all']:.3f} | {x['ratio']:.3f} | {x['seconds']:.1f} | "
+                     f"{x['search']:.1f} + {x['confirm']:.1f} | {x['verify']}, {x['render']} |")
     if fronts:
         lines += ["", f"Median front coverage {statistics.median(fronts):.3f}, minimum {min(fronts):.3f} over {len(fronts)} "
                   f"meshes; every ratio <= {a.ratio}: {all(x[2]['ratio'] <= a.ratio + 1e-9 for x in rows if x[2])}."]

@@ -135,8 +135,8 @@ void add_auto_command(CLI::App& app, Command& chosen) {
       ->check(between(0.05, 1));
   sub->add_option("--confirm", a->o.confirm,
                   "choosing the orientation: confirm the best this many with the real pipeline, keep the one that "
-                  "covers most (default 2)")
-      ->check(CLI::Range(1, 24));
+                  "covers most (default 2; at most the 4 the voxel model scored finely)")
+      ->check(CLI::Range(1, 4));
   sub->add_option("--seconds", a->o.seconds,
                   "time budget: confirm more orientations (up to 4) while it lasts; the result then depends on the "
                   "machine's speed (default: none, --confirm decides)")
@@ -146,7 +146,8 @@ void add_auto_command(CLI::App& app, Command& chosen) {
       ->check(non_negative());
   sub->add_option("--profile", a->profile, "print parameters of a saved profile (popup90 profile list)");
   sub->add_option("--name", a->name, "design name (default: from the output file)");
-  sub->add_flag("--force", a->force, "overwrite an existing design file");
+  sub->add_flag("--force", a->force,
+                "overwrite an existing design file (for a design laid out again in place: without --keep)");
   sub->add_flag("-q,--quiet", a->quiet, "no progress on the terminal");
   on_run(sub, chosen, [a, sub] {
     a->choose = sub->count("--up") == 0 && sub->count("--rotate") == 0;
