@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """popup90 auto over real meshes (issue 16): front surface coverage, Table 1 ratio, components, seconds.
 
-Usage: python3 bench/auto.py [--ratio R] [--only NAME]   (after scripts/build.sh)
+Usage: python3 bench/auto.py [--ratio R] [--only NAME] [--held-out]   (after scripts/build.sh)
 Meshes: npm's Stanford bunny (examples/bunny/bunny.off, made by scripts/make_targets.sh) and
 Debian libcgal-demo's meshes (data.tar.gz), each `popup90 auto MESH --size 90` with the orientation
 chosen by auto; then `popup90 verify` (fold check and printability) and a native render whose
@@ -13,15 +13,18 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 POPUP = os.path.join(ROOT, "build", "generator", "popup90")
 WORK = os.path.join(ROOT, "build", "bench_auto")
 DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
+# Meshes the search was not tuned on (--held-out): measured once its figures were set.
+HELD_OUT = ["man", "lion", "hand", "nefertiti", "helmet", "diplodocus", "dragknob", "fandisk", "femur", "head",
+            "ChineseDragon-10kv", "blobby", "eight", "spool", "turbine", "tripod"]
 CGAL_MESHES = ["elephant", "armadillo", "homer", "knot1", "double-torus-example", "bear", "cow", "camel", "dino",
                "elk", "bull", "pig", "triceratops", "mushroom", "cactus"]
 
 
-def meshes():
-    out = [("bunny", os.path.join(ROOT, "examples", "bunny", "bunny.off"))]
+def meshes(held_out=False):
+    out = [] if held_out else [("bunny", os.path.join(ROOT, "examples", "bunny", "bunny.off"))]
     os.makedirs(WORK, exist_ok=True)
     with tarfile.open(DATA) as t:
-        for name in CGAL_MESHES:
+        for name in HELD_OUT if held_out else CGAL_MESHES:
             path = os.path.join(WORK, name + ".off")
             if not os.path.exists(path):
                 with open(path, "wb") as f:
@@ -83,9 +86,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--ratio", type=float, default=0.35)
     ap.add_argument("--only", default="")
+    ap.add_argument("--held-out", action="store_true", help="the meshes the search was not tuned on (AUTO_HELDOUT.md)")
     a = ap.parse_args()
     rows = []
-    for name, path in meshes():
+    for name, path in meshes(a.held_out):
         if a.only and a.only not in name:
             continue
         design = os.path.join(WORK, name + ".popup.json")
@@ -123,7 +127,7 @@ def main():
         print(name, rows[-1][2], file=sys.stderr)
     fronts = [x[2]["front"] for x in rows if x[2]]
     lines = ["# popup90 auto: automatic layout over real meshes (issue 16)", "",
-             f"Machine: {os.cpu_count()} cores; {platform.platform()}. Command: `python3 bench/auto.py --ratio {a.ratio}`",
+             f"Machine: {os.cpu_count()} cores; {platform.platform()}. Command: `python3 bench/auto.py --ratio {a.ratio}{' --held-out' if a.held_out else ''}`",
              "(each mesh `popup90 auto MESH --size 90`, orientation chosen by auto; seconds: the whole command, reading",
              "and repairing the mesh included, and of it the search (voxel model, orientations) and the confirmation",
              "(the real pipeline: build, fold check, printability); then `popup90 verify` and a native render, whose",
@@ -144,9 +148,11 @@ def main():
     if fronts:
         lines += ["", f"Median front coverage {statistics.median(fronts):.3f}, minimum {min(fronts):.3f} over {len(fronts)} "
                   f"meshes; every ratio <= {a.ratio}: {all(x[2]['ratio'] <= a.ratio + 1e-9 for x in rows if x[2])}."]
-    if not a.only:
+    if a.held_out:
+        lines[0] += ", held out (meshes the search was not tuned on)"
+    elif not a.only:
         lines += authors_rows()
-    with open(os.path.join(ROOT, "bench", "AUTO.md"), "w") as f:
+    with open(os.path.join(ROOT, "bench", "AUTO_HELDOUT.md" if a.held_out else "AUTO.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
 
