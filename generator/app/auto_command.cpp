@@ -55,12 +55,10 @@ Design relayout_input(const AutoArgs& a, const std::string& out, layout::Around&
                 " components; name the ones to keep with --keep IDS, write elsewhere with -o, or --force");
   for (const Component& c : d.components)  // parents first, as loaded
     if (std::find(keep.begin(), keep.end(), c.id) != keep.end()) around.kept.push_back(c);
-  // The target stays where it is: its path relative to the new design's folder.
+  // The target stays where it is: a relative path, from the new design's folder.
   namespace fs = std::filesystem;
-  const fs::path file = fs::absolute(a.t.target).parent_path() / d.target->file;
-  std::error_code ec;
-  const fs::path rel = fs::relative(file, fs::absolute(out).parent_path(), ec);
-  if (!fs::path(d.target->file).is_absolute()) d.target->file = ec || rel.empty() ? file.string() : rel.string();
+  if (!fs::path(d.target->file).is_absolute())
+    d.target->file = target_file_for((fs::path(a.t.target).parent_path() / d.target->file).string(), out);
   d.source_path = out;
   if (!a.name.empty()) d.name = a.name;
   return d;
@@ -92,8 +90,9 @@ int run_auto(const AutoArgs& a) {
   parse_design(text, out);  // what is written must read back
   write_file_atomic(out, text);
   const auto pct = [](double v) { return fmt_short(100 * v) + " %"; };
+  const size_t added = r.added_ids.size(), kept = relayout ? r.design.components.size() - added : 0;
   if (relayout)
-    std::fprintf(stderr, "kept %d component%s as they were, added %d\n", r.kept, r.kept == 1 ? "" : "s", r.added);
+    std::fprintf(stderr, "kept %zu component%s, added %zu\n", kept, kept == 1 ? " as it was" : "s as they were", added);
   std::fprintf(stderr, "%s: %zu components; front surface coverage %s, print %s mm tall (ratio %s, cap %s)\n",
                out.c_str(), r.design.components.size(), pct(r.surface.front_ratio()).c_str(),
                fmt_short(r.print_height).c_str(), fmt_short(r.ratio()).c_str(), fmt_short(a.o.ratio_cap).c_str());
@@ -104,7 +103,7 @@ int run_auto(const AutoArgs& a) {
       stderr,
       "  search %.2f s (voxel %s mm, predicted front coverage %s%s), confirmation %.2f s (%d pipeline run%s)%s\n",
       r.search_seconds, fmt_short(r.proposal.voxel).c_str(), pct(r.proposal.front).c_str(),
-      r.kept ? " by the new components" : "", r.confirm_seconds, r.confirmations, r.confirmations == 1 ? "" : "s",
+      kept ? " by the new components" : "", r.confirm_seconds, r.confirmations, r.confirmations == 1 ? "" : "s",
       r.fallbacks ? (", " + std::to_string(r.fallbacks) + " patches kept their rectangle").c_str() : "");
   for (const auto& x : r.dropped) std::fprintf(stderr, "  dropped %s\n", terminal_text(x).c_str());
   std::fprintf(stderr, "next: popup90 render %s -o out/%s.stl\n", out.c_str(), r.design.name.c_str());

@@ -44,6 +44,9 @@ void add_placement_options(CLI::App* sub,
 // as `t` (no components); `placed` (if given) says how it was placed.
 Design design_for_target(const std::string& out, const std::string& name, const TargetPlacement& t,
                          std::string* placed = nullptr);
+// The mesh at `mesh` (as the command line names it) as a design file at `design` stores it:
+// relative to the design's folder when it can be, so the folder can move; else absolute.
+std::string target_file_for(const std::string& mesh, const std::string& design);
 
 inline constexpr const char* kProfileHelp =
     "apply a saved print-parameter profile (popup90 profile list); -D wins over it";

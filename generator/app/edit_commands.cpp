@@ -101,17 +101,19 @@ Base parse_base(const std::string& text) {
   return b;
 }
 
+std::string target_file_for(const std::string& mesh, const std::string& design) {
+  std::error_code ec;
+  const fs::path rel = fs::relative(fs::absolute(mesh), fs::absolute(design).parent_path(), ec);
+  return ec || rel.empty() ? fs::absolute(mesh).string() : rel.string();
+}
+
 Design design_for_target(const std::string& out, const std::string& name, const TargetPlacement& t,
                          std::string* placed) {
   Design d;
   const std::string stem = fs::path(out).filename().string();
   d.name = name.empty() ? stem.substr(0, stem.find('.')) : name;
   d.source_path = out;
-  // Stored relative to the design file, so the folder can move.
-  std::error_code ec;
-  const fs::path rel = fs::relative(fs::absolute(t.target), fs::absolute(out).parent_path(), ec);
-  d.target = Target{
-      ec || rel.empty() ? fs::absolute(t.target).string() : rel.string(), t.scale, t.up, {0, 0, 0}, !t.no_repair};
+  d.target = Target{target_file_for(t.target, out), t.scale, t.up, {0, 0, 0}, !t.no_repair};
   if (!t.rotate.empty()) d.target->rotate = {t.rotate[0], t.rotate[1], t.rotate[2]};
   if (t.size) {  // scaled so its largest extent (rotated, up) is the size asked
     const Vec3 e = target_extent(d);
@@ -168,7 +170,7 @@ int add_auto(const EditArgs& a) {
   o.max_components = a.most;
   TerminalProgress progress(false);
   const AutoResult r = auto_design(d, o, nullptr, &progress, around);
-  if (r.added == 0) {
+  if (r.added_ids.empty()) {
     std::string why;
     for (const auto& x : r.dropped) why += "; dropped " + x;
     throw Error(a.design + ": add --auto: nothing found on " + to_string(f) + " that keeps every check" +
@@ -238,12 +240,7 @@ int import_layout(const ImportArgs& a) {
   std::vector<std::string> warnings;
   Design d = import_prototype_layout(a.layout, b, a.scale, &warnings);
   for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  if (!a.target.empty()) {
-    // Stored relative to the design file when possible, so the folder can move.
-    std::error_code ec;
-    const fs::path rel = fs::relative(fs::absolute(a.target), fs::absolute(a.out).parent_path(), ec);
-    d.target = Target{ec || rel.empty() ? fs::absolute(a.target).string() : rel.string(), a.scale, a.up, {0, 0, 0}};
-  }
+  if (!a.target.empty()) d.target = Target{target_file_for(a.target, a.out), a.scale, a.up, {0, 0, 0}};
   if (!a.name.empty()) {
     d.name = a.name;
   } else {

@@ -482,8 +482,7 @@ struct ZRays::Index {
 };
 
 ZRays::ZRays(const Mesh& m) {
-  Box3 b{Vec3(1e300), Vec3(-1e300)};
-  for (const auto& v : m.vertices) b.min = glm::min(b.min, v), b.max = glm::max(b.max, v);
+  const Box3 b = vertex_bounds(m);
   const double w = std::max(b.max.x - b.min.x, 1e-9), d = std::max(b.max.y - b.min.y, 1e-9);
   // About four triangles' extents per cell.
   const double h = std::max(std::sqrt(w * d / std::max<size_t>(1, m.triangles.size()) * 4), 1e-6);

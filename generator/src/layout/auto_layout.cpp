@@ -29,6 +29,8 @@ struct Socket {
   // H; their V relief replaces the parent's in their rows, their H relief is the parent's block.
   bool front = false;
   int parent_kV = 0;
+  // The fold its components straddle.
+  FoldKind kind() const { return parent == 0 ? FoldKind::base : front ? FoldKind::vertical : FoldKind::horizontal; }
   double corners = 3000;  // about as many candidate corners (fewer: every few cells)
 };
 
@@ -115,11 +117,8 @@ class SocketSearch {
   std::vector<Pick> run(double lambda, bool* ok = nullptr) {
     lambda_ = lambda;
     if (ok) *ok = true;
-    must_count_.assign(n_ + 1, 0);
-    for (int c = 0; c < n_; ++c) must_count_[c + 1] = must_count_[c] + (c < int(sk_.must.size()) && sk_.must[c]);
-    blocked_count_.assign(n_ + 1, 0);
-    for (int c = 0; c < n_; ++c)
-      blocked_count_[c + 1] = blocked_count_[c] + (c < int(sk_.blocked.size()) && sk_.blocked[c]);
+    must_count_ = prefix_counts(sk_.must);
+    blocked_count_ = prefix_counts(sk_.blocked);
     if (empty()) {
       if (ok) *ok = must_count_.back() == 0;
       return {};
@@ -163,6 +162,12 @@ class SocketSearch {
     bool held = true;  // its hinges meet the target (else its patches keep their rectangles)
   };
   Seg& at(int s, int e) { return seg_[size_t(s) * (n_ + 1) + e]; }
+  // count[c]: the columns before c marked in `mask` (per column from i0; shorter: unmarked).
+  std::vector<int> prefix_counts(const std::vector<uint8_t>& mask) const {
+    std::vector<int> count(n_ + 1, 0);
+    for (int c = 0; c < n_; ++c) count[c + 1] = count[c] + (c < int(mask.size()) && mask[c]);
+    return count;
+  }
 
   double loss_of(int a, int b) const {  // the parent's loss over columns [a, b)
     double l = 0;
@@ -458,11 +463,11 @@ Proposal search(const Model& m, const Design& d, const Options& o, const Around&
                     int(std::lround((floor + c.height) / h)), int(std::lround((wall + c.depth) / h)), x0, floor, wall});
   }
   // The kept components on one fold, as picks; their columns and gaps are blocked in `sk`.
-  auto fixed_on = [&](Socket& sk, int parent, FoldKind kind) {
+  auto fixed_on = [&](Socket& sk) {
     std::vector<Pick> out;
     sk.blocked.assign(size_t(std::max(0, sk.i1 - sk.i0)), 0);
     for (const Component& c : around.kept) {
-      if (c.parent != parent || c.fold != kind) continue;
+      if (c.parent != sk.parent || c.fold != sk.kind()) continue;
       const Cells* q = kept_cells(c.id);
       if (!q) continue;
       out.push_back({q->s, q->e, q->jH, q->kV, 0, 0, nullptr, c.id});
@@ -471,14 +476,13 @@ Proposal search(const Model& m, const Design& d, const Options& o, const Around&
     }
     return out;
   };
-  auto searched = [&](int parent, FoldKind kind) {
-    return !around.fold || (around.fold->component == parent && around.fold->kind == kind);
+  auto searched = [&](const Socket& sk) {
+    return !around.fold || (around.fold->component == sk.parent && around.fold->kind == sk.kind());
   };
 
   struct Open {
     Socket sk;
     std::shared_ptr<const std::vector<Pick>> forced;  // its components, found with the parent's
-    FoldKind kind = FoldKind::base;
   };
   std::vector<Open> todo;
   Socket root;
@@ -488,16 +492,16 @@ Proposal search(const Model& m, const Design& d, const Options& o, const Around&
   root.kmax = int(std::floor((d.base.depth - p.T - 0.5) / h));
   root.corners = o.corners;
   root.levels = around.fold ? (around.fold->component == 0 ? around.fold_levels : 0) : o.levels;
-  todo.push_back({root, nullptr, FoldKind::base});
+  todo.push_back({root, nullptr});
   int next_id = 1;
   for (const Component& c : around.kept) next_id = std::max(next_id, c.id + 1);
   double total = 0, deepest = 0;
   for (size_t t = 0; t < todo.size(); ++t) {
     Socket sk = todo[t].sk;
-    std::vector<Pick> picks = fixed_on(sk, sk.parent, todo[t].kind);
+    std::vector<Pick> picks = fixed_on(sk);
     if (todo[t].forced)
       picks.insert(picks.end(), todo[t].forced->begin(), todo[t].forced->end());
-    else if (sk.levels >= 1 && searched(sk.parent, todo[t].kind)) {
+    else if (sk.levels >= 1 && searched(sk)) {
       const std::vector<Pick> found = SocketSearch(m, sk, L).run(lambda);
       picks.insert(picks.end(), found.begin(), found.end());
     }
@@ -509,7 +513,7 @@ Proposal search(const Model& m, const Design& d, const Options& o, const Around&
       } else {
         pl.c.id = next_id++;
         pl.c.parent = sk.parent;
-        pl.c.fold = todo[t].kind;
+        pl.c.fold = sk.kind();
         pl.c.x = pk.s * h;  // absolute until the end
         pl.c.width = round_mm((pk.e - pk.s) * h);
         pl.c.height = round_mm((pk.jH - sk.jf) * h);
@@ -542,8 +546,8 @@ Proposal search(const Model& m, const Design& d, const Options& o, const Around&
           (around.fold->kind == FoldKind::horizontal ? ch : fr).levels = around.fold_levels;
         else if (around.fold)
           ch.levels = fr.levels = 0;
-        if (pk.kids || ch.i1 - ch.i0 >= L.wmin || kept_kids) todo.push_back({ch, pk.kids, FoldKind::horizontal});
-        if (fr.i1 - fr.i0 >= L.wmin || kept_kids) todo.push_back({fr, nullptr, FoldKind::vertical});
+        if (pk.kids || ch.i1 - ch.i0 >= L.wmin || kept_kids) todo.push_back({ch, pk.kids});
+        if (fr.i1 - fr.i0 >= L.wmin || kept_kids) todo.push_back({fr, nullptr});
       }
     }
   }

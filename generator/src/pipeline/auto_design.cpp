@@ -290,11 +290,9 @@ AutoResult lay_out(Design d, const layout::Options& o, const layout::Around& aro
     }
     if (problem.empty()) {
       r.design = d;
-      r.added = int(std::count_if(tree.begin(), tree.end(), [](const layout::Planned& q) { return !q.kept; }));
       r.added_ids.clear();
       for (const auto& q : tree)
         if (!q.kept) r.added_ids.push_back(q.c.id);
-      r.kept = int(tree.size()) - r.added;
       pr.status("measuring the surface coverage");
       const Prepared& p = *prepared;
       const std::vector<Mesh> bodies = posed_bodies(p, 90);
